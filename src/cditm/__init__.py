@@ -1,0 +1,32 @@
+"""cditm: offshore crane with a Cable-Driven Inverted Tetrahedron Mechanism (CDITM).
+
+Simulates the payload of a crane on a rolling and pitching ship, restrained by three
+winch-driven taglines, after the IEEE Access paper "Modeling and Analysis of Offshore Crane
+Retrofitted With Cable-Driven Inverted Tetrahedron Mechanism".
+
+>>> import cditm
+>>> result = cditm.simulate(cditm.Config(theta1y_amp=8.0), law="damping", t_end=30.0)
+>>> ds = result.to_xarray()
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("cditm")
+except PackageNotFoundError:  # pragma: no cover - running from a source tree
+    __version__ = "0.0.0+unknown"
+
+from cditm.config import PARAMS, Config, load_toml
+from cditm.errors import CditmError, ConfigError, SimulationError, StaticsError
+from cditm.excitation import Excitation, FixedBase, RegularMotion, ShipMotion
+from cditm.laws import law_names, make_law, register_law
+from cditm.results import SimulationResult
+from cditm.simulate import simulate
+from cditm.statics import Statics, solve_statics
+
+__all__ = [
+    "PARAMS", "CditmError", "Config", "ConfigError", "Excitation", "FixedBase",
+    "RegularMotion", "ShipMotion", "SimulationError", "SimulationResult", "Statics",
+    "StaticsError", "__version__", "law_names", "load_toml", "make_law", "register_law",
+    "simulate", "solve_statics",
+]

@@ -1,0 +1,205 @@
+"""Command line: ``cditm params | statics | simulate``. Only wires the library together.
+
+Every error the program raises on purpose is printed as one line, ``cditm: error: ...``, with
+exit code 2; a simulation that stops early exits with 3 after writing what it computed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+from cditm import __version__
+from cditm.config import PARAMS, Config, load_toml, parse_assignment
+from cditm.errors import CditmError
+from cditm.laws import law_names
+from cditm.settings import RunSettings, load_run_settings
+from cditm.statics import TAGLINES, solve_statics
+
+EXIT_ERROR = 2
+EXIT_STOPPED = 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose usage errors are one line, like every other error."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_ERROR, f"cditm: error: {message} (see '{self.prog} --help')\n")
+
+
+def _add_config_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--config", metavar="FILE.toml", help="TOML file of parameters")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                   help="override a parameter (repeatable; see 'cditm params')")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="cditm", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"cditm {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("params", help="list every parameter with value, unit and meaning")
+    _add_config_options(p)
+
+    p = sub.add_parser("statics", help="static pre-tensions, thresholds and hoist tension")
+    _add_config_options(p)
+
+    p = sub.add_parser("simulate", help="simulate the crane with CDITM")
+    _add_config_options(p)
+    p.add_argument("--law", choices=law_names(), help="tension law (default damping)")
+    p.add_argument("--t-end", type=float, metavar="S", help="duration [s] (default 30)")
+    p.add_argument("--sample-dt", type=float, metavar="S", help="output interval [s] (0.01)")
+    p.add_argument("--dt", type=float, metavar="S", help="RK4 step [s] (default: auto)")
+    p.add_argument("--method", help="rk4 (default) or a SciPy method: DOP853, RK45, Radau")
+    p.add_argument("--window-start", type=float, metavar="S",
+                   help="start of the evaluation window [s] (default: one period)")
+    p.add_argument("--out", action="append", default=[], metavar="FILE",
+                   help="write the time series (.nc or .csv; repeatable)")
+    p.add_argument("--plot", metavar="FILE.png", help="figure of swing and tensions")
+    return parser
+
+
+def load_config(args: argparse.Namespace) -> Config:
+    """Configuration from ``--config`` then ``--set`` overrides."""
+    config = load_toml(args.config) if args.config else Config()
+    changes = dict(parse_assignment(text) for text in args.overrides)
+    return config.replace(**changes) if changes else config
+
+
+def _print_json(data: Any) -> None:
+    print(json.dumps(data, indent=2, allow_nan=False))
+
+
+def cmd_params(args: argparse.Namespace) -> int:
+    config = load_config(args)
+    try:
+        derived = solve_statics(config).as_dict()
+    except CditmError:
+        derived = {}
+    rows = []
+    for spec in PARAMS:
+        value = getattr(config, spec.name)
+        if value is None:
+            value = derived.get(spec.name)
+        rows.append({
+            "name": spec.name, "value": value, "unit": spec.unit, "section": spec.section,
+            "derived": getattr(config, spec.name) is None, "allowed": spec.allowed(),
+            "meaning": spec.meaning,
+        })
+    if args.json:
+        _print_json(rows)
+        return 0
+    print(f"{'name':<12} {'value':>10} {'unit':<7} {'allowed':<22} meaning")
+    for r in rows:
+        value = "-" if r["value"] is None else f"{r['value']:.6g}"
+        print(f"{r['name']:<12} {value:>10} {r['unit']:<7} {r['allowed']:<22} {r['meaning']}")
+    return 0
+
+
+def cmd_statics(args: argparse.Namespace) -> int:
+    config = load_config(args)
+    st = solve_statics(config)
+    if args.json:
+        out = st.as_dict() | {"derived": list(st.derived),
+                              "tagline_lengths_m": st.lengths.tolist()}
+        _print_json(out)
+        return 0
+    print("static equilibrium, hoist vertical, ship at rest (eq. 24 pre-tensions)")
+    for k in range(3):
+        f, d = f"F{k + 1}s", f"delta{k + 1}"
+        tag = lambda n: " (derived)" if n in st.derived else ""  # noqa: E731
+        print(f"  tagline {TAGLINES[k]:<4} {f} = {st.F_s[k]:9.4f} N{tag(f):<11} "
+              f"{d} = {st.delta[k]:8.4f} N{tag(d):<11} band {st.F_s[k] - st.delta[k]:.4f}"
+              f"-{st.F_s[k] + st.delta[k]:.4f} N  length {st.lengths[k]:.4f} m")
+    print(f"  hoist tension = {st.hoist_tension:.4f} N "
+          f"(payload weight {config.m_P * config.g:.4f} N)")
+    return 0
+
+
+def _format_summary(s: dict[str, Any], t_end: float) -> str:
+    w0, w1 = s["window_s"]
+    lines = [
+        f"cditm {__version__}: law {s['law']['law']}, {s['excitation'].get('label')}, "
+        f"t_end {t_end:g} s",
+        f"status: {s['status']} ({s['message']})",
+        f"evaluation window {w0:g}-{w1:g} s ({s['samples_in_window']} samples)",
+        f"{'swing [deg]':<16}{'max':>10}{'min':>10}{'range':>10}{'rms':>10}",
+    ]
+    fmt = lambda v: f"{v:10.4f}" if v is not None else f"{'-':>10}"  # noqa: E731
+    for name in ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial"):
+        m = s[name]
+        lines.append(f"{name:<16}{fmt(m['max'])}{fmt(m['min'])}{fmt(m['range'])}{fmt(m['rms'])}")
+    lines.append(f"{'tension [N]':<16}{'min':>10}{'max':>10}")
+    for name, m in s["tension_N"].items():
+        lines.append(f"{name:<16}{fmt(m['min'])}{fmt(m['max'])}")
+    for w in s["warnings"]:
+        lines.append(f"warning: {w}")
+    sol = s["solver"]
+    detail = f"dt={sol['dt']:g} s, {sol['steps']} steps" if "dt" in sol else (
+        f"rtol={sol['rtol']:g}, {sol['nfev']} evaluations")
+    lines.append(f"solver: {sol['method']} {detail}, {1e3 * sol['wall_time_s']:.1f} ms")
+    return "\n".join(lines)
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from cditm.output import check_output_path, write_dataset
+    from cditm.simulate import simulate
+
+    config = load_config(args)
+    run: RunSettings = load_run_settings(args.config).updated(
+        law=args.law, t_end=args.t_end, sample_dt=args.sample_dt, dt=args.dt,
+        method=args.method, window_start=args.window_start,
+    )
+    outs = [check_output_path(p) for p in args.out]
+    if args.plot:
+        from cditm.plotting import check_figure_path
+
+        check_figure_path(args.plot)
+    result = simulate(
+        config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
+        method=run.method, window_start=run.window_start,
+    )
+    if outs:
+        ds = result.to_xarray()
+        for path in outs:
+            write_dataset(ds, path)
+    if args.plot:
+        from cditm.plotting import plot_swing
+
+        plot_swing(result, args.plot)
+    summary = result.summary()
+    if args.json:
+        _print_json(summary)
+    else:
+        print(_format_summary(summary, run.t_end))
+    for w in summary["warnings"]:
+        print(f"cditm: warning: {w}", file=sys.stderr)
+    if not result.success:
+        print(f"cditm: simulation {result.message}", file=sys.stderr)
+        return EXIT_STOPPED
+    return 0
+
+
+COMMANDS = {"params": cmd_params, "statics": cmd_statics, "simulate": cmd_simulate}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``cditm`` console script."""
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except CditmError as exc:
+        print(f"cditm: error: {exc}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("cditm: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
+

@@ -1,0 +1,312 @@
+"""Model configuration: every parameter of the paper's Table 1, validated when built.
+
+Names follow the paper's symbols in ASCII (``L_PD`` is L_PD, ``theta2y`` is theta_2y, ...).
+Lengths are in metres, masses in kilograms, forces in newtons and angles in **degrees**, as in
+Table 1: the configuration is an edge of the program. Physics code reads angles in radians
+through :meth:`Config.rad`.
+
+A :class:`Config` is immutable. Build one with keywords (``Config(theta1y_amp=8)``), from a
+TOML file (:func:`load_toml`) or from ``NAME=VALUE`` strings (:func:`parse_assignment`);
+derive variants with :meth:`Config.replace`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from cditm.errors import ConfigError
+
+INF = math.inf
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """Metadata of one configuration parameter.
+
+    Attributes
+    ----------
+    name : str
+        ASCII form of the paper's symbol.
+    default : float or None
+        Table 1 value; ``None`` means "derived" (from the statics).
+    unit : str
+        Unit at the edge (config, CLI, outputs).
+    section : str
+        TOML section the parameter belongs to.
+    meaning : str
+        One-line description.
+    lo, hi : float
+        Allowed range.
+    lo_open, hi_open : bool
+        Whether the bounds are excluded.
+    """
+
+    name: str
+    default: float | None
+    unit: str
+    section: str
+    meaning: str
+    lo: float = -INF
+    hi: float = INF
+    lo_open: bool = False
+    hi_open: bool = False
+
+    def allowed(self) -> str:
+        """Human-readable allowed range, e.g. ``(0, inf) m``."""
+        left = "(" if self.lo_open or self.lo == -INF else "["
+        right = ")" if self.hi_open or self.hi == INF else "]"
+        return f"{left}{_fmt(self.lo)}, {_fmt(self.hi)}{right} {self.unit}".rstrip()
+
+    def contains(self, value: float) -> bool:
+        """Whether ``value`` lies in the allowed range."""
+        if not math.isfinite(value):
+            return False
+        above = value > self.lo if self.lo_open else value >= self.lo
+        below = value < self.hi if self.hi_open else value <= self.hi
+        return above and below
+
+
+def _fmt(x: float) -> str:
+    if x == INF:
+        return "inf"
+    if x == -INF:
+        return "-inf"
+    return f"{x:g}"
+
+
+def _pos(name: str, default: float, unit: str, section: str, meaning: str) -> ParamSpec:
+    return ParamSpec(name, default, unit, section, meaning, lo=0.0, lo_open=True)
+
+
+PARAMS: tuple[ParamSpec, ...] = (
+    # geometry of crane and CDITM (Table 1, Fig. 2)
+    _pos("L_PD", 1.20, "m", "geometry", "hoist cable length, jib tip D to payload P"),
+    _pos("L_O2D", 1.20, "m", "geometry", "crane base O2 to hoist sheave D along the main jib"),
+    _pos("L_O2E", 1.20, "m", "geometry", "crane base O2 to knuckle jib I root E along the jib"),
+    _pos("L_EF", 0.50, "m", "geometry", "length of anti-swing knuckle jib I (E to F)"),
+    ParamSpec("L_O2H", 0.32, "m", "geometry", "crane base O2 to knuckle jib II/III root H", lo=0.0),
+    _pos("L_HM", 0.25, "m", "geometry", "lateral offset H to M (and H to R)"),
+    _pos("L_MN", 0.75, "m", "geometry", "length of anti-swing knuckle jib II (M to N), = III"),
+    ParamSpec("Lx", 0.0, "m", "geometry", "crane base O2 in the ship frame, x1"),
+    ParamSpec("Ly", 0.0, "m", "geometry", "crane base O2 in the ship frame, y1"),
+    ParamSpec("Lz", 0.42, "m", "geometry", "crane base O2 in the ship frame, z1"),
+    ParamSpec("beta1", 0.0, "deg", "geometry", "knuckle jib I angle, turned down from the jib axis",
+              lo=0.0, hi=180.0, hi_open=True),
+    ParamSpec("beta2", 10.0, "deg", "geometry",
+              "knuckle jib II/III angle from the lateral toward the jib axis", lo=-90.0, hi=90.0),
+    ParamSpec("theta2y", 45.0, "deg", "geometry", "luff angle of the main jib",
+              lo=0.0, hi=90.0, hi_open=True),
+    ParamSpec("theta2z", 0.0, "deg", "geometry", "slew angle of the crane about the deck",
+              lo=-180.0, hi=180.0),
+    # payload
+    _pos("m_P", 25.0, "kg", "payload", "payload mass (hook lumped in)"),
+    _pos("g", 9.8, "m/s^2", "payload", "gravitational acceleration"),
+    # tagline tension (eq. 24)
+    _pos("F1s", 40.0, "N", "tension", "static pre-tension of tagline I"),
+    ParamSpec("F2s", None, "N", "tension",
+              "static pre-tension of tagline II (derived from statics unless set)",
+              lo=0.0, lo_open=True),
+    ParamSpec("F3s", None, "N", "tension",
+              "static pre-tension of tagline III (derived from statics unless set)",
+              lo=0.0, lo_open=True),
+    ParamSpec("delta1", 11.0, "N", "tension", "tension threshold (half band) of tagline I", lo=0.0),
+    ParamSpec("delta2", None, "N", "tension",
+              "tension threshold of tagline II (delta1 * F2s / F1s unless set)", lo=0.0),
+    ParamSpec("delta3", None, "N", "tension",
+              "tension threshold of tagline III (delta1 * F3s / F1s unless set)", lo=0.0),
+    ParamSpec("c_damp", 2000.0, "N s/m", "tension", "damping gain of the eq. 24 tension law",
+              lo=0.0),
+    # regular ship motion (Table 1: theta1y = 6 sin(pi t / 3))
+    ParamSpec("theta1x_amp", 0.0, "deg", "ship", "ship pitch amplitude (about x1)",
+              lo=-45.0, hi=45.0),
+    ParamSpec("theta1y_amp", 6.0, "deg", "ship", "ship roll amplitude (about y1)",
+              lo=-45.0, hi=45.0),
+    _pos("period", 6.0, "s", "ship", "period of the regular ship motion"),
+    # initial inertial swing (model.md section 6)
+    ParamSpec("psi_i0", 0.0, "deg", "initial", "initial inertial in-plane swing",
+              lo=-90.0, hi=90.0, lo_open=True, hi_open=True),
+    ParamSpec("psi_o0", 0.0, "deg", "initial", "initial inertial out-of-plane swing",
+              lo=-80.0, hi=80.0),
+    ParamSpec("dpsi_i0", 0.0, "deg/s", "initial", "initial inertial in-plane swing rate"),
+    ParamSpec("dpsi_o0", 0.0, "deg/s", "initial", "initial inertial out-of-plane swing rate"),
+)
+
+SPECS: dict[str, ParamSpec] = {p.name: p for p in PARAMS}
+SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(p.section for p in PARAMS))
+ANGLE_PARAMS = frozenset(p.name for p in PARAMS if p.unit in ("deg", "deg/s"))
+
+
+def unknown_name_message(name: str, known: Any, what: str = "parameter") -> str:
+    """One-line message for an unknown name, suggesting the nearest known one."""
+    known = list(known)
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.5)
+    if not close:
+        lowered = {k.lower(): k for k in known}
+        close = [lowered[name.lower()]] if name.lower() in lowered else []
+    hint = f"; did you mean '{close[0]}'?" if close else f"; known: {', '.join(known)}"
+    return f"unknown {what} '{name}'{hint}"
+
+
+@dataclass(frozen=True)
+class Config:
+    """Immutable, validated set of model parameters (units as in :data:`PARAMS`).
+
+    Every field is documented in :data:`PARAMS` (``cditm params`` prints the table). Fields
+    ``F2s, F3s, delta2, delta3`` default to ``None``: they then follow from the static
+    equilibrium (:func:`cditm.statics.solve_statics`).
+    """
+
+    L_PD: float = 1.20
+    L_O2D: float = 1.20
+    L_O2E: float = 1.20
+    L_EF: float = 0.50
+    L_O2H: float = 0.32
+    L_HM: float = 0.25
+    L_MN: float = 0.75
+    Lx: float = 0.0
+    Ly: float = 0.0
+    Lz: float = 0.42
+    beta1: float = 0.0
+    beta2: float = 10.0
+    theta2y: float = 45.0
+    theta2z: float = 0.0
+    m_P: float = 25.0
+    g: float = 9.8
+    F1s: float = 40.0
+    F2s: float | None = None
+    F3s: float | None = None
+    delta1: float = 11.0
+    delta2: float | None = None
+    delta3: float | None = None
+    c_damp: float = 2000.0
+    theta1x_amp: float = 0.0
+    theta1y_amp: float = 6.0
+    period: float = 6.0
+    psi_i0: float = 0.0
+    psi_o0: float = 0.0
+    dpsi_i0: float = 0.0
+    dpsi_o0: float = 0.0
+
+    def __post_init__(self) -> None:
+        for spec in PARAMS:
+            value = getattr(self, spec.name)
+            if value is None and spec.default is None:
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ConfigError(
+                    f"parameter {spec.name}={value!r} is not a number; allowed: {spec.allowed()}"
+                )
+            value = float(value)
+            object.__setattr__(self, spec.name, value)
+            if not spec.contains(value):
+                raise ConfigError(
+                    f"parameter {spec.name}={value:g} {spec.unit} is out of range; "
+                    f"allowed: {spec.allowed()} ({spec.meaning})"
+                )
+
+    def rad(self, name: str) -> float:
+        """Value of angle parameter ``name`` converted to radians (rad or rad/s)."""
+        if name not in ANGLE_PARAMS:
+            raise KeyError(f"{name} is not an angle parameter")
+        return math.radians(getattr(self, name))
+
+    def replace(self, **changes: Any) -> Config:
+        """A copy with ``changes`` applied (validated; unknown names rejected)."""
+        for name in changes:
+            if name not in SPECS:
+                raise ConfigError(unknown_name_message(name, SPECS))
+        return dataclasses.replace(self, **changes)
+
+    def as_dict(self) -> dict[str, float | None]:
+        """Plain ``{name: value}`` mapping in edge units (degrees for angles)."""
+        return {p.name: getattr(self, p.name) for p in PARAMS}
+
+
+def parse_value(name: str, text: str) -> float | None:
+    """Parse the textual value of parameter ``name`` (``auto``/``none`` for derived ones)."""
+    if name not in SPECS:
+        raise ConfigError(unknown_name_message(name, SPECS))
+    spec = SPECS[name]
+    if spec.default is None and text.strip().lower() in ("auto", "none", ""):
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        raise ConfigError(
+            f"parameter {name}={text!r} is not a number; allowed: {spec.allowed()}"
+        ) from None
+
+
+def parse_assignment(text: str) -> tuple[str, float | None]:
+    """Split a ``NAME=VALUE`` override (as given to ``--set``) into name and value."""
+    name, sep, value = text.partition("=")
+    name = name.strip()
+    if not sep or not name:
+        raise ConfigError(f"--set {text!r} is not of the form NAME=VALUE")
+    return name, parse_value(name, value)
+
+
+def _section_values(data: dict[str, Any], path: str) -> dict[str, Any]:
+    """Flatten the parameter sections of a TOML document into ``{name: value}``."""
+    values: dict[str, Any] = {}
+    for key, item in data.items():
+        if isinstance(item, dict):
+            if key not in SECTIONS:
+                raise ConfigError(
+                    f"{path}: " + unknown_name_message(key, SECTIONS, what="section")
+                )
+            for name, value in item.items():
+                if name not in SPECS:
+                    raise ConfigError(f"{path}: [{key}] " + unknown_name_message(name, SPECS))
+                if SPECS[name].section != key:
+                    raise ConfigError(
+                        f"{path}: parameter {name} belongs in section [{SPECS[name].section}], "
+                        f"not [{key}]"
+                    )
+                values[name] = value
+        elif key in SPECS:
+            values[key] = item
+        else:
+            raise ConfigError(f"{path}: " + unknown_name_message(key, SPECS))
+    for name, value in values.items():
+        if isinstance(value, str):
+            values[name] = parse_value(name, value)
+    return values
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """Read a TOML file; malformed TOML raises :class:`ConfigError` saying where."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"malformed TOML in {path}: {exc}") from None
+
+
+def load_toml(path: str | Path, run_sections: tuple[str, ...] = ("run",)) -> Config:
+    """Build a :class:`Config` from a TOML file.
+
+    The file holds parameters either at top level or in the sections ``[geometry]``,
+    ``[payload]``, ``[tension]``, ``[ship]`` and ``[initial]``; sections named in
+    ``run_sections`` (solver settings, read by :func:`cditm.run.load_run_settings`) are
+    skipped here.
+    """
+    data = read_toml(path)
+    params = {k: v for k, v in data.items() if k not in run_sections}
+    return Config(**_section_values(params, str(path)))
+
+
+def config_from_mapping(values: dict[str, Any], base: Config | None = None) -> Config:
+    """A :class:`Config` from ``{name: value}``, starting from ``base`` (default Table 1)."""
+    base = base or Config()
+    return base.replace(**values)

@@ -1,0 +1,149 @@
+"""Equations of motion of the constrained pendulum on a moving base (eqs. 13-21).
+
+The state is the *inertial* swing (model.md sections 3-4):
+``y = [psi_i, psi_o, psi_i', psi_o', law states...]`` [rad, rad/s], the payload at
+``P = D + L_PD u(psi)`` with ``u = [cos psi_o sin psi_i, -sin psi_o, -cos psi_o cos psi_i]``
+(eq. 13). Newton's law ``m a_P = F1 + F2 + F3 + F_R - G`` (eq. 19) projected on the two
+tangent directions of the sphere about D gives (model.md section 4, which agrees with eq. 21 and
+corrects eq. 20)::
+
+    a = (f - m D'') / m - g z0
+    psi_i'' = e_i . a / (L cos psi_o) + 2 tan(psi_o) psi_o' psi_i'
+    psi_o'' = e_o . a / L - sin(psi_o) cos(psi_o) psi_i'^2
+
+with ``e_i = [cos psi_i, 0, sin psi_i]``, ``e_o = [-sin psi_o sin psi_i, -cos psi_o,
+sin psi_o cos psi_i]``. The hoist tension is the radial balance,
+``F_R = m u . a + m L (cos^2 psi_o psi_i'^2 + psi_o'^2)``.
+
+The right-hand side is compiled with numba and allocation-free; the base motion (jib tip and
+anchors) comes precomputed, one row per time (:mod:`cditm.kinematics`). Tension laws are
+selected by an integer code (:mod:`cditm.laws`); the tension of a tagline is the law's demand
+clamped at zero, since a tagline cannot push.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Parameter vector layout (see cditm.laws.pack_parameters).
+P_L, P_M, P_G = 0, 1, 2
+P_FS = 3  # F1s..F3s [N]
+P_DELTA = 6  # delta1..delta3 [N]
+P_C = 9  # damping gain [N s/m]
+P_LAW = 10  # first law-specific parameter
+N_BASE_PARAMS = 10
+
+# Law codes (kernel branches).
+LAW_NONE, LAW_CONSTANT, LAW_DAMPING = 0, 1, 2
+
+# Observation vector layout, written by `rhs` for every evaluation.
+OBS_T = 0  # applied tensions T1..T3 [N]
+OBS_DEMAND = 3  # law demand before clamping at zero [N]
+OBS_HOIST = 6  # hoist tension [N]
+OBS_LENGTH = 7  # tagline lengths L_PF, L_PN, L_PS [m]
+OBS_LDOT = 10  # their rates [m/s]
+N_OBS = 13
+
+N_PENDULUM_STATES = 4
+
+STATUS_OK, STATUS_NONFINITE, STATUS_PSI_O_LIMIT = 0, 1, 2
+
+
+@njit(cache=True, nogil=True)
+def law_tension(code, k, p, length, ldot, y):  # pragma: no cover - compiled
+    """Tension demanded of tagline ``k`` [N] by law ``code`` (eq. 24, model.md section 5)."""
+    if code == LAW_CONSTANT:
+        return p[P_FS + k]
+    if code == LAW_DAMPING:
+        delta = p[P_DELTA + k]
+        return p[P_FS + k] + min(max(p[P_C] * ldot, -delta), delta)
+    return 0.0
+
+
+@njit(cache=True, nogil=True)
+def rhs(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
+    """Write ``dy/dt`` of state ``y`` and the observations ``obs`` at base row ``row``.
+
+    Parameters
+    ----------
+    y : ndarray
+        State (inertial swing [rad], rates [rad/s], law states).
+    base : ndarray, shape (n, 27)
+        Packed base motion (:data:`cditm.kinematics.BASE_WIDTH` layout), inertial frame.
+    row : int
+        Row of ``base`` at the evaluation time.
+    p : ndarray
+        Parameter vector (:func:`cditm.laws.pack_parameters`).
+    code : int
+        Tension-law code.
+    dy, obs : ndarray
+        Outputs: state derivative, and the :data:`N_OBS` observations.
+    """
+    length = p[P_L]
+    mass = p[P_M]
+    grav = p[P_G]
+    psi_i, psi_o, wi, wo = y[0], y[1], y[2], y[3]
+    ci, si = math.cos(psi_i), math.sin(psi_i)
+    co, so = math.cos(psi_o), math.sin(psi_o)
+    ux, uy, uz = co * si, -so, -co * ci
+    px = base[row, 0] + length * ux
+    py = base[row, 1] + length * uy
+    pz = base[row, 2] + length * uz
+    # P' = D' + L (du/dpsi_i psi_i' + du/dpsi_o psi_o')
+    vx = base[row, 3] + length * (co * ci * wi - so * si * wo)
+    vy = base[row, 4] - length * co * wo
+    vz = base[row, 5] + length * (co * si * wi + so * ci * wo)
+    fx = 0.0
+    fy = 0.0
+    fz = 0.0
+    for k in range(3):
+        dx = base[row, 9 + 3 * k] - px
+        dyy = base[row, 10 + 3 * k] - py
+        dz = base[row, 11 + 3 * k] - pz
+        lk = math.sqrt(dx * dx + dyy * dyy + dz * dz)
+        nx, ny, nz = dx / lk, dyy / lk, dz / lk  # eq. 17 direction cosines
+        ldot = (
+            nx * (base[row, 18 + 3 * k] - vx)
+            + ny * (base[row, 19 + 3 * k] - vy)
+            + nz * (base[row, 20 + 3 * k] - vz)
+        )
+        demand = law_tension(code, k, p, lk, ldot, y)
+        tension = demand if demand > 0.0 else 0.0
+        fx += tension * nx
+        fy += tension * ny
+        fz += tension * nz
+        obs[OBS_T + k] = tension
+        obs[OBS_DEMAND + k] = demand
+        obs[OBS_LENGTH + k] = lk
+        obs[OBS_LDOT + k] = ldot
+    ax = fx / mass - base[row, 6]
+    ay = fy / mass - base[row, 7]
+    az = fz / mass - base[row, 8] - grav
+    a_i = ci * ax + si * az
+    a_o = -so * si * ax - co * ay + so * ci * az
+    dy[0] = wi
+    dy[1] = wo
+    dy[2] = a_i / (length * co) + 2.0 * (so / co) * wo * wi
+    dy[3] = a_o / length - so * co * wi * wi
+    obs[OBS_HOIST] = mass * (ux * ax + uy * ay + uz * az) + mass * length * (
+        co * co * wi * wi + wo * wo
+    )
+
+
+@njit(cache=True, nogil=True)
+def observe(states, base, rows, p, code, obs_out):  # pragma: no cover - compiled
+    """Observations (tensions, hoist tension, tagline lengths) of ``states`` at base ``rows``."""
+    dy = np.empty(states.shape[1])
+    obs = np.empty(N_OBS)
+    for j in range(states.shape[0]):
+        rhs(states[j], base, rows[j], p, code, dy, obs)
+        for q in range(N_OBS):
+            obs_out[j, q] = obs[q]
+
+
+def new_observation_buffer(n: int) -> np.ndarray:
+    """Empty array for ``n`` rows of observations."""
+    return np.empty((n, N_OBS))

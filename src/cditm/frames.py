@@ -1,0 +1,156 @@
+"""Frames, rotations and the crane-frame geometry of the CDITM.
+
+Rotation matrices are the paper's passive ones (eq. 2): ``p_rotated = R p`` gives the
+coordinates, in the rotated frame, of a vector known in the original one. The ship frame is
+``R01 = Rx(theta1x) Ry(theta1y)`` (eq. 3); the crane frame slews about the deck,
+``R02 = Rz(theta2z) R01`` (model.md section 1, correcting eq. 4). Optional yaw ``theta1z`` of
+the ship about the vertical extends R01 to ``Rx Ry Rz(theta1z)``; it is zero in the paper.
+
+The anchor points of the taglines in the crane frame are those of model.md section 2.
+All functions are pure; angles in radians, lengths in metres.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from cditm.config import Config
+
+AXES = ("x", "y", "z")
+
+
+def rot(axis: str, angle: np.ndarray | float) -> np.ndarray:
+    """Passive rotation matrix about ``axis`` (eq. 2), stacked over ``angle``.
+
+    Parameters
+    ----------
+    axis : {"x", "y", "z"}
+        Rotation axis.
+    angle : float or ndarray, shape (n,)
+        Rotation angle [rad].
+
+    Returns
+    -------
+    ndarray, shape (3, 3) or (n, 3, 3)
+    """
+    return _rot_deriv(axis, np.asarray(angle, dtype=float), 0)
+
+
+def _rot_deriv(axis: str, angle: np.ndarray, order: int) -> np.ndarray:
+    """``order``-th derivative (0, 1, 2) of the eq. 2 matrix with respect to its angle."""
+    c, s = np.cos(angle), np.sin(angle)
+    if order == 1:
+        c, s = -s, c
+    elif order == 2:
+        c, s = -c, -s
+    one = 1.0 if order == 0 else 0.0
+    i = AXES.index(axis)
+    # Indices of the 2x2 block that rotates; the remaining axis keeps `one`.
+    a, b = [(1, 2), (0, 2), (0, 1)][i]
+    m = np.zeros((*c.shape, 3, 3))
+    m[..., i, i] = one
+    m[..., a, a] = c
+    m[..., b, b] = c
+    # Sign pattern of eq. 2: Rx, Rz have +s above the diagonal; Ry has -s there.
+    sign = -1.0 if axis == "y" else 1.0
+    m[..., a, b] = sign * s
+    m[..., b, a] = -sign * s
+    return m
+
+
+def ship_rotation_T(
+    angles: np.ndarray, rates: np.ndarray, accels: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``A = R01^T`` and its first and second time derivatives, exactly.
+
+    ``A`` maps ship-frame coordinates to inertial ones (eq. 5). With
+    ``R01 = Rx(theta1x) Ry(theta1y) Rz(theta1z)``, ``A = Rz^T Ry^T Rx^T`` and the product rule
+    gives ``A'`` and ``A''`` from the angle rates and accelerations (no finite differences).
+
+    Parameters
+    ----------
+    angles, rates, accels : ndarray, shape (n, 3)
+        Ship angles ``(theta1x, theta1y, theta1z)`` [rad], their rates [rad/s] and
+        accelerations [rad/s^2].
+
+    Returns
+    -------
+    A, A_dot, A_ddot : ndarray, shape (n, 3, 3)
+    """
+    factors = []  # (value, first derivative, second derivative) of Rz^T, Ry^T, Rx^T
+    for k, axis in ((2, "z"), (1, "y"), (0, "x")):
+        th, w, al = angles[:, k], rates[:, k], accels[:, k]
+        m0 = _rot_deriv(axis, th, 0).swapaxes(-1, -2)
+        m1 = _rot_deriv(axis, th, 1).swapaxes(-1, -2)
+        m2 = _rot_deriv(axis, th, 2).swapaxes(-1, -2)
+        d1 = m1 * w[:, None, None]
+        d2 = m2 * (w * w)[:, None, None] + m1 * al[:, None, None]
+        factors.append((m0, d1, d2))
+    (z0, z1, z2), (y0, y1, y2), (x0, x1, x2) = factors
+    a = z0 @ y0 @ x0
+    a_dot = z1 @ y0 @ x0 + z0 @ y1 @ x0 + z0 @ y0 @ x1
+    a_ddot = (
+        z2 @ y0 @ x0 + z0 @ y2 @ x0 + z0 @ y0 @ x2
+        + 2.0 * (z1 @ y1 @ x0 + z1 @ y0 @ x1 + z0 @ y1 @ x1)
+    )
+    return a, a_dot, a_ddot
+
+
+@dataclass(frozen=True)
+class CraneGeometry:
+    """Points of crane and CDITM in the crane frame x2y2z2 [m] (model.md section 2).
+
+    Attributes
+    ----------
+    D, E, F, H, M, N, R, S : ndarray, shape (3,)
+        Hoist sheave D, knuckle jib roots E and H, and the points M, N (jib II), R, S (jib III).
+        The tagline anchors are F (I), N (II) and S (III).
+    ship_offset : ndarray, shape (3,)
+        Crane base O2 in the ship frame, ``P2 = [Lx, Ly, Lz]`` (eq. 5).
+    slew : float
+        Slew angle theta2z [rad].
+    """
+
+    D: np.ndarray
+    E: np.ndarray
+    F: np.ndarray
+    H: np.ndarray
+    M: np.ndarray
+    N: np.ndarray
+    R: np.ndarray
+    S: np.ndarray
+    ship_offset: np.ndarray
+    slew: float
+
+    @property
+    def anchors(self) -> np.ndarray:
+        """Tagline anchors F, N, S as rows, shape (3, 3), crane frame [m]."""
+        return np.stack([self.F, self.N, self.S])
+
+    def to_ship(self, points: np.ndarray) -> np.ndarray:
+        """Crane-frame points (..., 3) as ship-frame coordinates ``P2 + Rz(theta2z)^T p``."""
+        return self.ship_offset + points @ rot("z", self.slew)
+
+
+def crane_geometry(config: Config) -> CraneGeometry:
+    """Crane-frame points from the configuration (model.md section 2)."""
+    th = config.rad("theta2y")
+    b1 = config.rad("beta1")
+    b2 = config.rad("beta2")
+    j = np.array([np.cos(th), 0.0, np.sin(th)])  # jib axis
+    lat = np.array([0.0, 1.0, 0.0])  # lateral
+    d = config.L_O2D * j
+    e = config.L_O2E * j
+    f = e + config.L_EF * np.array([np.cos(th - b1), 0.0, np.sin(th - b1)])
+    h = config.L_O2H * j
+    m = h + config.L_HM * lat
+    n = m + config.L_MN * (np.cos(b2) * lat + np.sin(b2) * j)
+    r = h - config.L_HM * lat
+    s = r + config.L_MN * (-np.cos(b2) * lat + np.sin(b2) * j)
+    return CraneGeometry(
+        D=d, E=e, F=f, H=h, M=m, N=n, R=r, S=s,
+        ship_offset=np.array([config.Lx, config.Ly, config.Lz]),
+        slew=config.rad("theta2z"),
+    )

@@ -1,0 +1,53 @@
+"""Swing and tension metrics over an evaluation window (model.md section 6).
+
+Pure functions of sampled signals: maximum, minimum, variation range (max - min, the paper's
+Fig. 10 definition) and RMS; the reduction with vs without CDITM is ``1 - with / without``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def window_mask(t: np.ndarray, start: float, end: float | None = None) -> np.ndarray:
+    """Samples with ``start <= t <= end`` [s] (``end`` defaults to the last sample)."""
+    end = t[-1] if end is None else end
+    return (t >= start - 1e-12) & (t <= end + 1e-12)
+
+
+def signal_metrics(x: np.ndarray) -> dict[str, float]:
+    """``max``, ``min``, ``range`` (max - min) and ``rms`` of a sampled signal."""
+    if x.size == 0:
+        nan = float("nan")
+        return {"max": nan, "min": nan, "range": nan, "rms": nan}
+    hi, lo = float(np.max(x)), float(np.min(x))
+    return {"max": hi, "min": lo, "range": hi - lo, "rms": float(np.sqrt(np.mean(x * x)))}
+
+
+def extremes(x: np.ndarray) -> dict[str, float]:
+    """``min`` and ``max`` of a sampled signal."""
+    m = signal_metrics(x)
+    return {"min": m["min"], "max": m["max"]}
+
+
+def reduction(with_cditm: float, without: float) -> float:
+    """Fractional reduction ``1 - with / without`` (model.md section 6)."""
+    return 1.0 - with_cditm / without
+
+
+def time_where(t: np.ndarray, flag: np.ndarray) -> float:
+    """Total time [s] during which the sampled boolean ``flag`` holds (sample-and-hold)."""
+    if t.size < 2:
+        return 0.0
+    dt = np.diff(t)
+    return float(np.sum(dt[flag[:-1]]))
+
+
+def intervals(t: np.ndarray, flag: np.ndarray) -> list[tuple[float, float]]:
+    """``(start, end)`` [s] of each run of consecutive samples where ``flag`` holds."""
+    if not flag.any():
+        return []
+    edges = np.diff(np.concatenate([[0], flag.astype(np.int8), [0]]))
+    starts = np.flatnonzero(edges == 1)
+    ends = np.flatnonzero(edges == -1) - 1
+    return [(float(t[a]), float(t[b])) for a, b in zip(starts, ends, strict=True)]

@@ -1,0 +1,71 @@
+"""Figures. The only module that imports matplotlib (with the non-interactive Agg backend)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from cditm.output import atomic_path, check_output_path
+
+FIGURE_FORMATS = (".png", ".pdf", ".svg")
+
+
+def check_figure_path(path: str | Path, option: str = "--plot") -> Path:
+    """Validate a figure path's extension before any work is done."""
+    return check_output_path(path, FIGURE_FORMATS, option)
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
+    """Swing angles (crane frame, and inertial dashed) and tensions against time.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The simulation to plot.
+    path : str or Path
+        Output file (.png, .pdf or .svg), written atomically.
+    title : str, optional
+        Figure title; default names the law and excitation.
+    """
+    path = check_figure_path(path)
+    plt = _pyplot()
+    t = result.t
+    fig, (ax_swing, ax_tension) = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True)
+    colours = {"psi_i": "tab:blue", "psi_o": "tab:orange"}
+    for name, colour in colours.items():
+        ax_swing.plot(t, result[name], color=colour, lw=1.4, label=f"{name} (crane frame)")
+        ax_swing.plot(t, result[f"{name}_inertial"], color=colour, lw=1.0, ls="--",
+                      label=f"{name} (inertial)")
+    ax_swing.axvspan(*result.window, color="0.93", zorder=0, label="evaluation window")
+    ax_swing.set_ylabel("swing angle [deg]")
+    ax_swing.grid(alpha=0.3)
+    ax_swing.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    for name, label, style in (("T1", "T1 (tagline I)", "-"), ("T2", "T2 (tagline II)", "-"),
+                               ("T3", "T3 (tagline III)", "--")):
+        ax_tension.plot(t, result[name], lw=1.2, ls=style, label=label)
+    if result.statics is not None:
+        f2, d2 = result.statics.F_s[1], result.statics.delta[1]
+        ax_tension.axhspan(f2 - d2, f2 + d2, color="tab:orange", alpha=0.08,
+                           label="eq. 24 band of II")
+    ax_tension.set_xlabel("time t [s]")
+    ax_tension.set_ylabel("tagline tension [N]")
+    ax_tension.grid(alpha=0.3)
+    ax_tension.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    if title is None:
+        title = (f"cditm: tension law '{result.law.get('law')}', "
+                 f"{result.excitation.get('label', result.excitation.get('excitation'))}")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=path.suffix.lstrip(".").lower(), dpi=120)
+    plt.close(fig)
+    return path

@@ -1,0 +1,73 @@
+"""Run settings: what to simulate for how long and how (the TOML ``[run]`` section).
+
+Kept apart from :class:`cditm.config.Config`, which holds only the physical model.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+from typing import Any
+
+from cditm.config import read_toml, unknown_name_message
+from cditm.errors import ConfigError
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """How to run a simulation.
+
+    Attributes
+    ----------
+    law : str
+        Tension law name (``none``, ``constant``, ``damping``, ...).
+    t_end : float
+        Duration [s].
+    sample_dt : float
+        Output interval [s].
+    dt : float or None
+        RK4 step [s]; ``None`` picks the largest stable step <= 10 ms dividing ``sample_dt``.
+    method : str
+        ``rk4`` or a SciPy method name.
+    window_start : float or None
+        Start of the evaluation window [s]; ``None``: one excitation period.
+    """
+
+    law: str = "damping"
+    t_end: float = 30.0
+    sample_dt: float = 0.01
+    dt: float | None = None
+    method: str = "rk4"
+    window_start: float | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("t_end", "sample_dt", "dt", "window_start"):
+            value = getattr(self, name)
+            if value is None and name in ("dt", "window_start"):
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ConfigError(f"run setting {name}={value!r} is not a number")
+            lower_ok = value >= 0 if name == "window_start" else value > 0
+            if not (math.isfinite(value) and lower_ok):
+                bound = ">= 0" if name == "window_start" else "> 0"
+                raise ConfigError(f"run setting {name}={value!r} s must be finite and {bound}")
+            object.__setattr__(self, name, float(value))
+
+    def updated(self, **changes: Any) -> RunSettings:
+        """A copy with the non-``None`` ``changes`` applied."""
+        return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+
+def load_run_settings(path: str | Path | None) -> RunSettings:
+    """The ``[run]`` section of a TOML file (defaults when absent or ``path`` is None)."""
+    if path is None:
+        return RunSettings()
+    section = read_toml(path).get("run", {})
+    if not isinstance(section, dict):
+        raise ConfigError(f"{path}: 'run' must be a section ([run])")
+    known = {f.name for f in fields(RunSettings)}
+    for name in section:
+        if name not in known:
+            raise ConfigError(f"{path}: [run] " + unknown_name_message(name, known, "setting"))
+    return RunSettings(**section)

@@ -1,0 +1,179 @@
+"""Simulate one configuration: model -> solver -> :class:`~cditm.results.SimulationResult`."""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from cditm import dynamics as dyn
+from cditm.config import Config
+from cditm.errors import ConfigError
+from cditm.excitation import Excitation, RegularMotion
+from cditm.frames import crane_geometry
+from cditm.kinematics import crane_frame_swing, swing_angles, swing_unit_vector
+from cditm.laws import TensionLaw, law_statics, make_law, pack_parameters
+from cditm.results import VARIABLES, SimulationResult
+from cditm.solvers import SCIPY_METHODS, Problem, Trajectory, solve_rk4, solve_scipy
+
+METHODS = ("rk4", *SCIPY_METHODS)
+DEFAULT_PSI_O_LIMIT_DEG = 85.0
+
+
+def initial_state(config: Config, law: TensionLaw, statics: Any) -> np.ndarray:
+    """Initial inertial swing [rad, rad/s] from the configuration, then the law's states.
+
+    By default the payload hangs plumb below the jib tip and moves with it (model.md
+    section 6).
+    """
+    swing = [config.rad(n) for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")]
+    return np.concatenate([swing, law.initial_states(statics)])
+
+
+def build_problem(
+    config: Config,
+    law: TensionLaw,
+    excitation: Excitation,
+    t_end: float,
+    sample_dt: float,
+    psi_o_limit_deg: float = DEFAULT_PSI_O_LIMIT_DEG,
+) -> tuple[Problem, Any]:
+    """The initial-value problem for ``config`` under ``law`` and ``excitation``."""
+    _check_positive("t_end", t_end, "s")
+    _check_positive("sample_dt", sample_dt, "s")
+    if not 0.0 < psi_o_limit_deg < 90.0:
+        raise ConfigError(f"psi_o_limit={psi_o_limit_deg!r} deg must be in (0, 90) deg")
+    statics = law_statics(config, law)
+    problem = Problem(
+        geometry=crane_geometry(config),
+        excitation=excitation,
+        params=pack_parameters(config, statics, law),
+        code=law.code,
+        y0=initial_state(config, law, statics),
+        t_end=float(t_end),
+        sample_dt=float(sample_dt),
+        psi_o_limit=math.radians(psi_o_limit_deg),
+    )
+    problem.n_samples  # noqa: B018 - validates t_end against sample_dt early
+    return problem, statics
+
+
+def simulate(
+    config: Config | None = None,
+    law: str | TensionLaw = "damping",
+    t_end: float = 30.0,
+    *,
+    excitation: Excitation | None = None,
+    sample_dt: float = 0.01,
+    method: str = "rk4",
+    dt: float | None = None,
+    rtol: float = 1e-9,
+    atol: float = 1e-11,
+    window_start: float | None = None,
+    psi_o_limit_deg: float = DEFAULT_PSI_O_LIMIT_DEG,
+) -> SimulationResult:
+    """Simulate the crane with CDITM.
+
+    Parameters
+    ----------
+    config : Config, optional
+        Model parameters (default: Table 1).
+    law : str or TensionLaw
+        Tension law: ``"none"``, ``"constant"``, ``"damping"`` (eq. 24) or a law object.
+    t_end : float
+        Duration [s].
+    excitation : Excitation, optional
+        Ship motion; default the regular roll/pitch of ``config``.
+    sample_dt : float
+        Output interval [s].
+    method : str
+        ``"rk4"`` (compiled fixed step, default) or a SciPy method (``"DOP853"``, ...).
+    dt : float, optional
+        RK4 step [s]; must divide ``sample_dt``. Default: the largest stable step <= 10 ms.
+    rtol, atol : float
+        Tolerances of the SciPy methods.
+    window_start : float, optional
+        Start of the evaluation window [s]; default one excitation period (0 without one).
+    psi_o_limit_deg : float
+        The run stops if the inertial out-of-plane swing passes this [deg].
+
+    Returns
+    -------
+    SimulationResult
+        ``status`` 0 if ``t_end`` was reached; otherwise ``message`` says when and why it
+        stopped and the result holds the motion up to then.
+    """
+    config = config or Config()
+    law = make_law(law, config)
+    excitation = excitation or RegularMotion.from_config(config)
+    if method not in METHODS:
+        raise ConfigError(f"method={method!r} is not one of {', '.join(METHODS)}")
+    problem, statics = build_problem(config, law, excitation, t_end, sample_dt, psi_o_limit_deg)
+    if window_start is None:
+        window_start = min(excitation.period or 0.0, t_end)
+    if not 0.0 <= window_start <= t_end:
+        raise ConfigError(f"window_start={window_start!r} s must be in [0, t_end={t_end:g}] s")
+    started = time.perf_counter()
+    if method == "rk4":
+        traj = solve_rk4(problem, dt)
+    else:
+        traj = solve_scipy(problem, method=method, rtol=rtol, atol=atol)
+    solver = dict(traj.solver, wall_time_s=time.perf_counter() - started)
+    return assemble_result(config, law, excitation, statics, problem, traj, solver,
+                           (float(window_start), float(t_end)))
+
+
+def assemble_result(
+    config: Config,
+    law: TensionLaw,
+    excitation: Excitation,
+    statics: Any,
+    problem: Problem,
+    traj: Trajectory,
+    solver: dict[str, Any],
+    window: tuple[float, float],
+) -> SimulationResult:
+    """Convert a trajectory to output variables (degrees, crane and inertial swing)."""
+    t = traj.t
+    psi_i, psi_o = traj.states[:, 0], traj.states[:, 1]
+    motion = excitation.sample(t)
+    base = problem.base_rows(t)
+    r = config.L_PD * swing_unit_vector(psi_i, psi_o)
+    pos = base[:, 0:3] + r
+    crane_i, crane_o = crane_frame_swing(problem.geometry, motion, r)
+    inert_i, inert_o = swing_angles(r)
+    obs = traj.obs
+    data = {
+        "psi_i": np.degrees(crane_i),
+        "psi_o": np.degrees(crane_o),
+        "psi_i_inertial": np.degrees(inert_i),
+        "psi_o_inertial": np.degrees(inert_o),
+        "T1": obs[:, dyn.OBS_T],
+        "T2": obs[:, dyn.OBS_T + 1],
+        "T3": obs[:, dyn.OBS_T + 2],
+        "hoist_tension": obs[:, dyn.OBS_HOIST],
+        "x_P": pos[:, 0],
+        "y_P": pos[:, 1],
+        "z_P": pos[:, 2],
+        "L_PF": obs[:, dyn.OBS_LENGTH],
+        "L_PN": obs[:, dyn.OBS_LENGTH + 1],
+        "L_PS": obs[:, dyn.OBS_LENGTH + 2],
+        "theta1x": np.degrees(motion.angles[:, 0]),
+        "theta1y": np.degrees(motion.angles[:, 1]),
+    }
+    data = {k: v + 0.0 for k, v in data.items()}  # no negative zeros in the output
+    window = (window[0], min(window[1], float(t[-1])))
+    return SimulationResult(
+        t=t, data=data, units=dict(VARIABLES), config=config, law=law.describe(),
+        excitation=excitation.describe(), statics=statics, status=traj.status,
+        message=traj.message, solver=solver, window=window,
+        tension_demand=obs[:, dyn.OBS_DEMAND:dyn.OBS_DEMAND + 3].copy(),
+        states=traj.states,
+    )
+
+
+def _check_positive(name: str, value: float, unit: str) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ConfigError(f"{name}={value!r} {unit} must be finite and > 0")

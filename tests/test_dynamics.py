@@ -1,0 +1,166 @@
+"""Dynamics (eqs. 13-21, model.md section 4): analytic solutions, invariants, symmetry."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import cditm
+from cditm import dynamics as dyn
+from cditm.config import Config
+from cditm.excitation import FixedBase
+from cditm.kinematics import swing_unit_vector
+from cditm.laws import make_law
+from cditm.simulate import build_problem
+from cditm.solvers import solve_rk4
+
+
+def zero_crossing_times(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Upward zero crossings, linearly interpolated [s]."""
+    i = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    return t[i] - x[i] * (t[i + 1] - t[i]) / (x[i + 1] - x[i])
+
+
+@pytest.mark.parametrize("initial", [{"psi_i0": 0.5}, {"psi_o0": 0.5}])
+def test_small_amplitude_period_on_a_fixed_base(initial):
+    c = Config(**initial)
+    r = cditm.simulate(c, law="none", t_end=30.0, excitation=FixedBase(), dt=0.005)
+    name = "psi_i" if "psi_i0" in initial else "psi_o"
+    crossings = zero_crossing_times(r.t, r[name])
+    period = np.mean(np.diff(crossings))
+    expected = 2 * math.pi * math.sqrt(c.L_PD / c.g)
+    assert len(crossings) >= 12
+    assert period == pytest.approx(expected, rel=1e-3)
+    assert period == pytest.approx(expected, rel=2e-5)  # finite-amplitude shift is 5e-6
+
+
+def _energy(result) -> np.ndarray:
+    """Kinetic + gravity + sum F_ks L_k [J] on a fixed base (constant-force potential)."""
+    c = result.config
+    psi_i, psi_o, wi, wo = result.states[:, :4].T
+    co, so, ci, si = np.cos(psi_o), np.sin(psi_o), np.cos(psi_i), np.sin(psi_i)
+    v = c.L_PD * np.stack([co * ci * wi - so * si * wo, -co * wo, co * si * wi + so * ci * wo])
+    kinetic = 0.5 * c.m_P * np.sum(v * v, axis=0)
+    potential = c.m_P * c.g * result["z_P"]
+    lengths = np.stack([result["L_PF"], result["L_PN"], result["L_PS"]], axis=1)
+    return kinetic + potential + lengths @ result.statics.F_s
+
+
+def test_energy_is_conserved_with_constant_tension_on_a_fixed_base():
+    c = Config(psi_i0=8.0, psi_o0=-5.0, dpsi_o0=10.0)
+    scale = c.m_P * c.g * c.L_PD
+    drifts = []
+    for dt in (0.01, 0.005):
+        r = cditm.simulate(c, law="constant", t_end=30.0, excitation=FixedBase(), dt=dt)
+        e = _energy(r)
+        assert np.ptp(r["psi_i"]) > 5.0  # it really swings
+        drifts.append(np.max(np.abs(e - e[0])) / scale)
+    assert drifts[1] < 1e-6
+    assert drifts[0] / drifts[1] > 10.0  # 4th-order convergence of the energy error
+
+
+def test_static_equilibrium_holds_still():
+    r = cditm.simulate(Config(), law="constant", t_end=10.0, excitation=FixedBase())
+    assert np.max(np.abs(r.states[:, :4])) < 1e-12
+    np.testing.assert_allclose(r["hoist_tension"], r.statics.hoist_tension, rtol=1e-12)
+    np.testing.assert_allclose(r["T2"], 10.937383856, rtol=1e-9)
+
+
+@pytest.mark.parametrize("law", ["none", "constant", "damping"])
+def test_roll_alone_leaves_out_of_plane_swing_at_zero(law):
+    r = cditm.simulate(Config(theta1y_amp=8.0), law=law)
+    assert np.ptp(r["psi_i"]) > 1.0
+    for name in ("psi_o", "psi_o_inertial"):
+        assert np.max(np.abs(r[name])) < 1e-9
+    np.testing.assert_array_equal(r["T2"], r["T3"])
+
+
+def test_pitch_excites_in_plane_swing_only_with_cditm():
+    """The paper's Fig. 5 observation, and its explanation (tagline I pulls in-plane)."""
+    with_cditm = cditm.simulate(Config(theta1x_amp=6.0, theta1y_amp=0.0), law="damping")
+    without = cditm.simulate(Config(theta1x_amp=6.0, theta1y_amp=0.0), law="none")
+    assert np.max(np.abs(with_cditm["psi_o"])) > 3.0
+    assert np.max(np.abs(with_cditm["psi_i"])) > 0.1
+    assert np.max(np.abs(without["psi_i"])) < 1e-9
+
+
+@pytest.mark.parametrize("law", ["constant", "damping"])
+def test_mirror_symmetry_of_taglines_ii_and_iii(law):
+    """Mirroring y -> -y maps the rig to itself with II <-> III and pitch -> -pitch."""
+    kw = {"theta1y_amp": 3.0, "psi_o0": 2.0}
+    a = cditm.simulate(Config(theta1x_amp=5.0, **kw), law=law, t_end=20.0)
+    b = cditm.simulate(Config(theta1x_amp=-5.0, **{**kw, "psi_o0": -2.0}), law=law, t_end=20.0)
+    assert np.max(np.abs(a["psi_o"])) > 1.0
+    np.testing.assert_allclose(a["psi_i"], b["psi_i"], atol=1e-9)
+    np.testing.assert_allclose(a["psi_o"], -b["psi_o"], atol=1e-9)
+    np.testing.assert_allclose(a["T2"], b["T3"], atol=1e-7)
+    np.testing.assert_allclose(a["T1"], b["T1"], atol=1e-7)
+    np.testing.assert_allclose(a["y_P"], -b["y_P"], atol=1e-10)
+
+
+def test_damping_law_keeps_tensions_inside_the_band():
+    r = cditm.simulate(Config(theta1y_amp=8.0), law="damping")
+    st = r.statics
+    for k, name in enumerate(("T1", "T2", "T3")):
+        assert r[name].min() >= st.F_s[k] - st.delta[k] - 1e-9
+        assert r[name].max() <= st.F_s[k] + st.delta[k] + 1e-9
+    assert r.tension_warnings() == []
+
+
+def test_damping_law_removes_energy_relative_to_constant_tension():
+    c = Config(psi_i0=10.0, psi_o0=4.0)
+    const = cditm.simulate(c, law="constant", excitation=FixedBase())
+    damped = cditm.simulate(c, law="damping", excitation=FixedBase())
+    e_const, e_damp = _energy(const), _energy(damped)
+    assert np.all(np.diff(e_damp) <= 1e-9)  # never gains energy
+    assert e_damp[-1] < e_damp[0] - 0.5 * (e_const[0] - e_const.min())
+
+
+def test_hoist_tension_of_a_hanging_payload_is_its_weight():
+    c = Config()
+    r = cditm.simulate(c, law="none", t_end=5.0, excitation=FixedBase())
+    np.testing.assert_allclose(r["hoist_tension"], c.m_P * c.g, rtol=1e-12)
+
+
+def test_negative_tension_demand_is_reported_and_clamped():
+    r = cditm.simulate(Config(F1s=5.0), law="damping")
+    lines = r.tension_warnings()
+    assert any(line.startswith("tagline I:") for line in lines)
+    assert r["T1"].min() == 0.0
+    assert r.tension_demand[:, 0].min() < 0.0
+    assert r.summary()["warnings"] == lines
+
+
+def test_run_stops_at_the_out_of_plane_limit_with_a_message():
+    r = cditm.simulate(Config(dpsi_o0=600.0), law="none", t_end=5.0)
+    assert r.status == dyn.STATUS_PSI_O_LIMIT
+    assert "t=" in r.message and "psi_o" in r.message
+    assert 0.0 < r.t[-1] < 1.0
+    assert np.max(np.abs(r["psi_o_inertial"])) <= 85.0
+
+
+def test_non_finite_state_stops_the_run():
+    c = Config()
+    problem, _ = build_problem(c, make_law("none", c), FixedBase(), 1.0, 0.01)
+    bad = type(problem)(**{**problem.__dict__, "y0": np.array([0.1, 0.0, np.inf, 0.0])})
+    traj = solve_rk4(bad)
+    assert traj.status == dyn.STATUS_NONFINITE
+    assert "non-finite" in traj.message and "t=" in traj.message
+    assert traj.t.size == 1
+
+
+def test_payload_stays_on_the_hoist_sphere():
+    r = cditm.simulate(Config(theta1x_amp=4.0, theta1y_amp=5.0, theta2z=30.0))
+    c = r.config
+    from cditm.frames import crane_geometry
+    from cditm.kinematics import base_motion
+
+    motion = cditm.RegularMotion.from_config(c).sample(r.t)
+    d = base_motion(crane_geometry(c), motion).D
+    p = np.stack([r["x_P"], r["y_P"], r["z_P"]], axis=1)
+    np.testing.assert_allclose(np.linalg.norm(p - d, axis=1), c.L_PD, rtol=1e-12)
+    np.testing.assert_allclose(
+        p - d, c.L_PD * swing_unit_vector(*np.radians([r["psi_i_inertial"],
+                                                        r["psi_o_inertial"]])), atol=1e-12)

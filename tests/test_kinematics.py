@@ -1,0 +1,170 @@
+"""Kinematics (eqs. 1-13): the paper's closed forms, exact derivatives, frame conversions."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from cditm.config import Config
+from cditm.excitation import RegularMotion, ShipMotion
+from cditm.frames import crane_geometry, rot, ship_rotation_T
+from cditm.kinematics import (
+    base_motion,
+    crane_frame_swing,
+    inertial_points,
+    swing_angles,
+    swing_unit_vector,
+)
+
+
+def paper_payload_position(c, th1x, th1y, th2z, th2y, psi_i, psi_o):
+    """The paper's eqs. (6)-(8), typed in as printed."""
+    L, LD, Lx, Ly, Lz = c.L_PD, c.L_O2D, c.Lx, c.Ly, c.Lz
+    cos, sin = np.cos, np.sin
+    x = (Lx * cos(th1y) + cos(th2z) * (L * cos(psi_o) * sin(psi_i) + LD * cos(th2y))
+         * cos(th1y) + Lz * cos(th1x) * sin(th1y) + Ly * sin(th1x) * sin(th1y)
+         + L * sin(psi_o) * (cos(th1x) * sin(th2z) - cos(th2z) * sin(th1x) * sin(th1y))
+         + (LD * sin(th2y) - L * cos(psi_i) * cos(psi_o))
+         * (cos(th1x) * cos(th2z) * sin(th1y) + sin(th1x) * sin(th2z)))
+    y = (cos(th1y) * (L * cos(psi_o) * sin(psi_i) + cos(th2y) * LD) * sin(th2z)
+         - L * sin(psi_o) * (cos(th1x) * cos(th2z) + sin(th1x) * sin(th1y) * sin(th2z))
+         + (L * cos(psi_i) * cos(psi_o) - LD * sin(th2y))
+         * (cos(th2z) * sin(th1x) - cos(th1x) * sin(th1y) * sin(th2z))
+         + Ly * cos(th1x) - Lz * sin(th1x))
+    z = (cos(th1x) * cos(th1y) * (-L * cos(psi_i) * cos(psi_o) + Lz + LD * sin(th2y))
+         - (Lx + L * cos(psi_o) * sin(psi_i) + LD * cos(th2y)) * sin(th1y)
+         + (Ly - L * sin(psi_o)) * cos(th1y) * sin(th1x))
+    return np.array([x, y, z])
+
+
+def _still(angles: np.ndarray) -> ShipMotion:
+    m = ShipMotion.zeros(np.zeros(1))
+    m.angles[0] = angles
+    return m
+
+
+def test_payload_position_matches_paper_eqs_6_to_8_at_zero_slew():
+    rng = np.random.default_rng(20261213)
+    for _ in range(200):
+        c = Config(
+            L_PD=rng.uniform(0.3, 3.0), L_O2D=rng.uniform(0.3, 3.0),
+            Lx=rng.uniform(-2, 2), Ly=rng.uniform(-2, 2), Lz=rng.uniform(-1, 2),
+            theta2y=rng.uniform(0, 89),
+        )
+        th1x, th1y = rng.uniform(-0.5, 0.5, size=2)
+        psi_i, psi_o = rng.uniform(-1.2, 1.2, size=2)
+        geo = crane_geometry(c)
+        p2 = geo.D + c.L_PD * swing_unit_vector(psi_i, psi_o)  # eq. (1)
+        pos = inertial_points(geo, _still([th1x, th1y, 0.0]), p2[None, :])[0][0, 0]
+        expected = paper_payload_position(c, th1x, th1y, 0.0, c.rad("theta2y"), psi_i, psi_o)
+        np.testing.assert_allclose(pos, expected, atol=1e-12)
+
+
+def test_slew_turns_about_the_deck_not_the_vertical():
+    """model.md section 1: R02 = Rz(theta2z) R01, so the luff against the deck is theta2y
+    whatever the slew and the ship's attitude (eq. 4 as printed would tilt it)."""
+    rng = np.random.default_rng(7)
+    for slew in (0.0, 35.0, 90.0, -140.0):
+        c = Config(theta2z=slew, Lz=0.0, Lx=0.0, Ly=0.0)
+        geo = crane_geometry(c)
+        pitch, roll = rng.uniform(-0.4, 0.4, size=2)
+        motion = _still([pitch, roll, 0.0])
+        tip = inertial_points(geo, motion, geo.D[None, :])[0][0, 0]
+        a = ship_rotation_T(motion.angles, motion.rates, motion.accels)[0][0]
+        deck_normal = a @ np.array([0.0, 0.0, 1.0])
+        elevation = math.degrees(math.asin(np.dot(tip, deck_normal) / np.linalg.norm(tip)))
+        assert elevation == pytest.approx(c.theta2y, abs=1e-10)
+
+
+@dataclass(frozen=True)
+class SixDof:
+    """A smooth 6-DOF test motion: every angle and translation moves."""
+
+    def sample(self, t):
+        t = np.asarray(t, dtype=float)
+        w = np.array([0.9, 1.3, 0.4])[None, :]
+        a = np.array([0.1, 0.15, 0.3])[None, :]
+        ph = np.array([0.3, 1.1, -0.4])[None, :]
+        tt = t[:, None]
+        ang = a * np.sin(w * tt + ph)
+        rate = a * w * np.cos(w * tt + ph)
+        acc = -a * w**2 * np.sin(w * tt + ph)
+        amp = np.array([0.5, -0.3, 0.8])[None, :]
+        wt = np.array([0.7, 1.1, 0.5])[None, :]
+        pos = amp * np.cos(wt * tt)
+        vel = -amp * wt * np.sin(wt * tt)
+        accel = -amp * wt**2 * np.cos(wt * tt)
+        return ShipMotion(t, ang, rate, acc, pos, vel, accel)
+
+
+def test_base_velocity_and_acceleration_are_exact_derivatives():
+    """D', D'' and anchor velocities against 6th-order central differences of positions."""
+    geo = crane_geometry(Config(theta2z=30.0, Lx=0.7, Ly=-0.4, beta1=40.0))
+    motion = SixDof()
+    t = np.linspace(0.0, 10.0, 7)
+    h = 1e-3
+    stencil = np.arange(-3, 4)
+    d1 = np.array([-1 / 60, 3 / 20, -3 / 4, 0.0, 3 / 4, -3 / 20, 1 / 60])
+    d2 = np.array([1 / 90, -3 / 20, 3 / 2, -49 / 18, 3 / 2, -3 / 20, 1 / 90])
+    exact = base_motion(geo, motion.sample(t))
+    shifted = [base_motion(geo, motion.sample(t + k * h)) for k in stencil]
+    fd_vel = sum(w * b.D for w, b in zip(d1, shifted, strict=True)) / h
+    fd_acc = sum(w * b.D for w, b in zip(d2, shifted, strict=True)) / h**2
+    fd_anchor_vel = sum(w * b.anchors for w, b in zip(d1, shifted, strict=True)) / h
+    np.testing.assert_allclose(exact.D_dot, fd_vel, atol=1e-9)
+    np.testing.assert_allclose(exact.D_ddot, fd_acc, atol=1e-6)
+    np.testing.assert_allclose(exact.anchor_vel, fd_anchor_vel, atol=1e-9)
+
+
+def test_rotation_derivatives_are_orthogonality_preserving():
+    motion = SixDof().sample(np.linspace(0, 5, 11))
+    a, a_dot, _ = ship_rotation_T(motion.angles, motion.rates, motion.accels)
+    eye = np.broadcast_to(np.eye(3), a.shape)
+    np.testing.assert_allclose(a @ a.swapaxes(-1, -2), eye, atol=1e-14)
+    # d/dt (A A^T) = 0: A' A^T is skew-symmetric.
+    w = a_dot @ a.swapaxes(-1, -2)
+    np.testing.assert_allclose(w, -w.swapaxes(-1, -2), atol=1e-14)
+
+
+def test_rotation_matrices_are_the_papers_eq_2():
+    t = 0.3
+    c, s = math.cos(t), math.sin(t)
+    np.testing.assert_allclose(rot("x", t), [[1, 0, 0], [0, c, s], [0, -s, c]])
+    np.testing.assert_allclose(rot("y", t), [[c, 0, -s], [0, 1, 0], [s, 0, c]])
+    np.testing.assert_allclose(rot("z", t), [[c, s, 0], [-s, c, 0], [0, 0, 1]])
+
+
+@pytest.mark.parametrize("psi_i,psi_o", [(0.3, -0.2), (-1.2, 0.7), (0.0, 0.0), (2.5, -1.3)])
+def test_swing_angles_invert_the_unit_vector(psi_i, psi_o):
+    u = swing_unit_vector(psi_i, psi_o)
+    assert np.linalg.norm(u) == pytest.approx(1.0)
+    back = swing_angles(3.0 * u)
+    np.testing.assert_allclose(back, (psi_i, psi_o), atol=1e-14)
+
+
+def test_crane_frame_swing_of_a_plumb_payload_is_the_roll():
+    """A payload hanging plumb reads the roll angle on a jib encoder (model.md section 3)."""
+    c = Config()
+    motion = RegularMotion.from_config(c).sample(np.array([1.5]))  # at peak roll, 6 deg
+    r = np.array([[0.0, 0.0, -c.L_PD]])
+    psi_i, psi_o = crane_frame_swing(crane_geometry(c), motion, r)
+    assert math.degrees(psi_i[0]) == pytest.approx(6.0, abs=1e-12)
+    assert psi_o[0] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_anchor_points_follow_model_md_section_2():
+    c = Config()
+    g = crane_geometry(c)
+    j = np.array([math.cos(math.pi / 4), 0, math.sin(math.pi / 4)])
+    np.testing.assert_allclose(g.D, 1.2 * j)
+    np.testing.assert_allclose(g.F, 1.7 * j)  # beta1 = 0: knuckle jib I continues the jib
+    np.testing.assert_allclose(g.N * [1, -1, 1], g.S)  # III mirrors II
+    assert np.linalg.norm(g.N - g.M) == pytest.approx(0.75)
+    assert np.linalg.norm(g.M - g.H) == pytest.approx(0.25)
+    down = crane_geometry(Config(beta1=90.0))
+    # beta1 turns knuckle jib I DOWN from the jib axis.
+    assert down.F[2] < g.F[2]
+    assert np.dot(down.F - down.E, j) == pytest.approx(0.0, abs=1e-12)
