@@ -168,3 +168,35 @@ def test_anchor_points_follow_model_md_section_2():
     # beta1 turns knuckle jib I DOWN from the jib axis.
     assert down.F[2] < g.F[2]
     assert np.dot(down.F - down.E, j) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_compiled_base_rows_equal_the_numpy_kinematics():
+    """The solver's compiled packing against the readable NumPy formulation."""
+    from cditm.kinematics import (
+        BASE_ANCHOR_VEL,
+        BASE_ANCHORS,
+        BASE_ANGLES,
+        BASE_D,
+        BASE_DD,
+        BASE_DDD,
+        BASE_ORIGIN,
+        BASE_R02,
+        crane_rotation,
+        packed_base_rows,
+    )
+
+    geo = crane_geometry(Config(theta2z=-60.0, Lx=0.3, Ly=0.9, Lz=-0.2, beta1=70.0, beta2=25.0))
+    motion = SixDof().sample(np.linspace(0.0, 20.0, 97))
+    rows = packed_base_rows(geo, motion)
+    ref = base_motion(geo, motion)
+    n = motion.t.size
+    np.testing.assert_allclose(rows[:, BASE_D], ref.D, atol=1e-13)
+    np.testing.assert_allclose(rows[:, BASE_DD], ref.D_dot, atol=1e-13)
+    np.testing.assert_allclose(rows[:, BASE_DDD], ref.D_ddot, atol=1e-13)
+    np.testing.assert_allclose(rows[:, BASE_ANCHORS], ref.anchors.reshape(n, 9), atol=1e-13)
+    np.testing.assert_allclose(rows[:, BASE_ANCHOR_VEL], ref.anchor_vel.reshape(n, 9),
+                               atol=1e-13)
+    np.testing.assert_allclose(rows[:, BASE_R02], crane_rotation(geo, motion).reshape(n, 9),
+                               atol=1e-14)
+    np.testing.assert_array_equal(rows[:, BASE_ANGLES], motion.angles)
+    np.testing.assert_array_equal(rows[:, BASE_ORIGIN], motion.position)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn
@@ -122,11 +123,14 @@ def cmd_statics(args: argparse.Namespace) -> int:
 
 def _format_summary(s: dict[str, Any], t_end: float) -> str:
     w0, w1 = s["window_s"]
+    window = (f"evaluation window {w0:g}-{w1:g} s ({s['samples_in_window']} samples)"
+              if s["samples_in_window"] else
+              f"evaluation window: none (the run ended before t={w0:g} s)")
     lines = [
         f"cditm {__version__}: law {s['law']['law']}, {s['excitation'].get('label')}, "
         f"t_end {t_end:g} s",
         f"status: {s['status']} ({s['message']})",
-        f"evaluation window {w0:g}-{w1:g} s ({s['samples_in_window']} samples)",
+        window,
         f"{'swing [deg]':<16}{'max':>10}{'min':>10}{'range':>10}{'rms':>10}",
     ]
     fmt = lambda v: f"{v:10.4f}" if v is not None else f"{'-':>10}"  # noqa: E731
@@ -198,6 +202,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("cditm: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # e.g. `cditm params | head`
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -15,10 +15,13 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import numbers
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from cditm.errors import ConfigError
 
@@ -150,7 +153,7 @@ def unknown_name_message(name: str, known: Any, what: str = "parameter") -> str:
         lowered = {k.lower(): k for k in known}
         close = [lowered[name.lower()]] if name.lower() in lowered else []
     hint = f"; did you mean '{close[0]}'?" if close else f"; known: {', '.join(known)}"
-    return f"unknown {what} '{name}'{hint}"
+    return f"unknown {what} {name!r}{hint}"
 
 
 @dataclass(frozen=True)
@@ -198,11 +201,16 @@ class Config:
             value = getattr(self, spec.name)
             if value is None and spec.default is None:
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
                 raise ConfigError(
                     f"parameter {spec.name}={value!r} is not a number; allowed: {spec.allowed()}"
                 )
-            value = float(value)
+            try:
+                value = float(value)
+            except OverflowError:
+                raise ConfigError(
+                    f"parameter {spec.name}={value!r} is too large; allowed: {spec.allowed()}"
+                ) from None
             object.__setattr__(self, spec.name, value)
             if not spec.contains(value):
                 raise ConfigError(
@@ -287,6 +295,10 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"config file {path} is not UTF-8 text (byte {exc.start}: {exc.reason})"
+        ) from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

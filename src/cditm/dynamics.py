@@ -45,7 +45,12 @@ OBS_DEMAND = 3  # law demand before clamping at zero [N]
 OBS_HOIST = 6  # hoist tension [N]
 OBS_LENGTH = 7  # tagline lengths L_PF, L_PN, L_PS [m]
 OBS_LDOT = 10  # their rates [m/s]
-N_OBS = 13
+N_RHS_OBS = 13  # written by `rhs`; the rest by `observe`
+OBS_P = 13  # payload position, inertial [m]
+OBS_PSI_CRANE = 16  # crane-frame swing psi_i, psi_o [rad] (eq. 1)
+OBS_SHIP_ANGLES = 18  # ship pitch, roll, yaw [rad]
+OBS_ORIGIN = 21  # ship origin O1 [m]
+N_OBS = 24
 
 N_PENDULUM_STATES = 4
 
@@ -80,7 +85,7 @@ def rhs(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
     code : int
         Tension-law code.
     dy, obs : ndarray
-        Outputs: state derivative, and the :data:`N_OBS` observations.
+        Outputs: state derivative, and the first :data:`N_RHS_OBS` observations.
     """
     length = p[P_L]
     mass = p[P_M]
@@ -135,13 +140,34 @@ def rhs(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
 
 @njit(cache=True, nogil=True)
 def observe(states, base, rows, p, code, obs_out):  # pragma: no cover - compiled
-    """Observations (tensions, hoist tension, tagline lengths) of ``states`` at base ``rows``."""
+    """All :data:`N_OBS` observations of ``states`` at base ``rows``.
+
+    Tensions, hoist tension and tagline lengths (from :func:`rhs`), the payload position, the
+    crane-frame swing ``r2 = R02 (P - D)`` inverted as in eq. 1, and the ship motion.
+    """
     dy = np.empty(states.shape[1])
     obs = np.empty(N_OBS)
+    length = p[P_L]
     for j in range(states.shape[0]):
-        rhs(states[j], base, rows[j], p, code, dy, obs)
-        for q in range(N_OBS):
+        row = rows[j]
+        rhs(states[j], base, row, p, code, dy, obs)
+        for q in range(N_RHS_OBS):
             obs_out[j, q] = obs[q]
+        psi_i, psi_o = states[j, 0], states[j, 1]
+        co = math.cos(psi_o)
+        r0 = length * co * math.sin(psi_i)
+        r1 = -length * math.sin(psi_o)
+        r2 = -length * co * math.cos(psi_i)
+        for i in range(3):
+            obs_out[j, OBS_P + i] = base[row, i] + (r0 if i == 0 else (r1 if i == 1 else r2))
+        c0 = base[row, 27] * r0 + base[row, 28] * r1 + base[row, 29] * r2
+        c1 = base[row, 30] * r0 + base[row, 31] * r1 + base[row, 32] * r2
+        c2 = base[row, 33] * r0 + base[row, 34] * r1 + base[row, 35] * r2
+        obs_out[j, OBS_PSI_CRANE] = math.atan2(c0, -c2)
+        obs_out[j, OBS_PSI_CRANE + 1] = -math.asin(min(1.0, max(-1.0, c1 / length)))
+        for i in range(3):
+            obs_out[j, OBS_SHIP_ANGLES + i] = base[row, 36 + i]
+            obs_out[j, OBS_ORIGIN + i] = base[row, 39 + i]
 
 
 def new_observation_buffer(n: int) -> np.ndarray:

@@ -130,6 +130,8 @@ def law_names() -> tuple[str, ...]:
 def make_law(law: str | TensionLaw, config: Config) -> TensionLaw:
     """The law named ``law`` (or ``law`` itself if it already is one)."""
     if not isinstance(law, str):
+        if not all(hasattr(law, a) for a in ("code", "n_states", "law_parameters")):
+            raise ConfigError(f"law={law!r} is neither a law name nor a tension-law object")
         return law
     if law not in _REGISTRY:
         raise ConfigError(unknown_name_message(law, _REGISTRY, what="tension law"))

@@ -42,6 +42,11 @@ class RunSettings:
     window_start: float | None = None
 
     def __post_init__(self) -> None:
+        for name in ("law", "method"):
+            if not isinstance(getattr(self, name), str):
+                raise ConfigError(
+                    f"run setting {name}={getattr(self, name)!r} must be a name (a string)"
+                )
         for name in ("t_end", "sample_dt", "dt", "window_start"):
             value = getattr(self, name)
             if value is None and name in ("dt", "window_start"):

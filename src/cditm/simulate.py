@@ -13,7 +13,7 @@ from cditm.config import Config
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation, RegularMotion
 from cditm.frames import crane_geometry
-from cditm.kinematics import crane_frame_swing, swing_angles, swing_unit_vector
+from cditm.kinematics import swing_angles, swing_unit_vector
 from cditm.laws import TensionLaw, law_statics, make_law, pack_parameters
 from cditm.results import VARIABLES, SimulationResult
 from cditm.solvers import SCIPY_METHODS, Problem, Trajectory, solve_rk4, solve_scipy
@@ -137,31 +137,25 @@ def assemble_result(
 ) -> SimulationResult:
     """Convert a trajectory to output variables (degrees, crane and inertial swing)."""
     t = traj.t
-    psi_i, psi_o = traj.states[:, 0], traj.states[:, 1]
-    motion = excitation.sample(t)
-    base = problem.base_rows(t)
-    r = config.L_PD * swing_unit_vector(psi_i, psi_o)
-    pos = base[:, 0:3] + r
-    crane_i, crane_o = crane_frame_swing(problem.geometry, motion, r)
-    inert_i, inert_o = swing_angles(r)
     obs = traj.obs
+    inert_i, inert_o = swing_angles(swing_unit_vector(traj.states[:, 0], traj.states[:, 1]))
     data = {
-        "psi_i": np.degrees(crane_i),
-        "psi_o": np.degrees(crane_o),
+        "psi_i": np.degrees(obs[:, dyn.OBS_PSI_CRANE]),
+        "psi_o": np.degrees(obs[:, dyn.OBS_PSI_CRANE + 1]),
         "psi_i_inertial": np.degrees(inert_i),
         "psi_o_inertial": np.degrees(inert_o),
         "T1": obs[:, dyn.OBS_T],
         "T2": obs[:, dyn.OBS_T + 1],
         "T3": obs[:, dyn.OBS_T + 2],
         "hoist_tension": obs[:, dyn.OBS_HOIST],
-        "x_P": pos[:, 0],
-        "y_P": pos[:, 1],
-        "z_P": pos[:, 2],
+        "x_P": obs[:, dyn.OBS_P],
+        "y_P": obs[:, dyn.OBS_P + 1],
+        "z_P": obs[:, dyn.OBS_P + 2],
         "L_PF": obs[:, dyn.OBS_LENGTH],
         "L_PN": obs[:, dyn.OBS_LENGTH + 1],
         "L_PS": obs[:, dyn.OBS_LENGTH + 2],
-        "theta1x": np.degrees(motion.angles[:, 0]),
-        "theta1y": np.degrees(motion.angles[:, 1]),
+        "theta1x": np.degrees(obs[:, dyn.OBS_SHIP_ANGLES]),
+        "theta1y": np.degrees(obs[:, dyn.OBS_SHIP_ANGLES + 1]),
     }
     data = {k: v + 0.0 for k, v in data.items()}  # no negative zeros in the output
     window = (window[0], min(window[1], float(t[-1])))

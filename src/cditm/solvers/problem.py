@@ -11,7 +11,7 @@ from cditm import dynamics as dyn
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation
 from cditm.frames import CraneGeometry
-from cditm.kinematics import base_motion
+from cditm.kinematics import packed_base_rows
 
 
 @dataclass(frozen=True)
@@ -65,7 +65,7 @@ class Problem:
 
     def base_rows(self, t: np.ndarray) -> np.ndarray:
         """Packed base motion at times ``t`` [s]."""
-        return base_motion(self.geometry, self.excitation.sample(t)).packed()
+        return packed_base_rows(self.geometry, self.excitation.sample(t))
 
 
 @dataclass(frozen=True)
