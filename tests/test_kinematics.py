@@ -200,3 +200,48 @@ def test_compiled_base_rows_equal_the_numpy_kinematics():
                                atol=1e-14)
     np.testing.assert_array_equal(rows[:, BASE_ANGLES], motion.angles)
     np.testing.assert_array_equal(rows[:, BASE_ORIGIN], motion.position)
+
+
+def paper_jib_tip_acceleration(c, t1x, t1y, d1x, d1y, dd1x, dd1y):
+    """The paper's eqs. (10)-(12), typed in as printed (theta2z = 0, so its terms drop)."""
+    sin, cos = np.sin, np.cos
+    LD, Lx, Ly, Lz = c.L_O2D, c.Lx, c.Ly, c.Lz
+    t2y, t2z = c.rad("theta2y"), 0.0
+    k = Lz + LD * cos(t2z) * sin(t2y)
+    xdd = (dd1y * (Ly * cos(t1y) * sin(t1x) - (Lx + LD * cos(t2y) * cos(t2z)) * sin(t1y)
+                   + cos(t1x) * cos(t1y) * k)
+           + d1y * (cos(t1y) * d1x * (Ly * cos(t1x) - sin(t1x) * k)
+                    - d1y * (cos(t1y) * (Lx + LD * cos(t2y) * cos(t2z))
+                             + sin(t1y) * (Ly * sin(t1x) + cos(t1x) * k)))
+           + dd1x * (cos(t1x) * (Ly * sin(t1y) + LD * sin(t2y) * sin(t2z))
+                     - sin(t1x) * sin(t1y) * k)
+           + d1x * (cos(t1y) * d1y * (Ly * cos(t1x) - sin(t1x) * k)
+                    - d1x * (cos(t1x) * sin(t1y) * k
+                             + sin(t1x) * (Ly * sin(t1y) + LD * sin(t2y) * sin(t2z)))))
+    ydd = ((sin(t1x) * k - cos(t1x) * (Ly + LD * sin(t1y) * sin(t2y) * sin(t2z))) * d1x**2
+           - LD * ((cos(t1y) * cos(t2y) + cos(t1x) * sin(t1y) * sin(t2y)) * d1y**2
+                   + dd1y * (cos(t2y) * sin(t1y) - cos(t1x) * cos(t1y) * sin(t2y))) * sin(t2z)
+           - dd1x * (cos(t1x) * k + sin(t1x) * (Ly + LD * sin(t1y) * sin(t2y) * sin(t2z)))
+           - 2 * d1y * d1x * LD * cos(t1y) * sin(t1x) * sin(t2y) * sin(t2z))
+    h = Lz + LD * sin(t2y)
+    zdd = (d1y * d1x * sin(t1y) * (sin(t1x) * h - Ly * cos(t1x))
+           - d1x**2 * cos(t1y) * (Ly * sin(t1x) + cos(t1x) * h)
+           + dd1x * cos(t1y) * (Ly * cos(t1x) - sin(t1x) * h)
+           - dd1y * (cos(t1y) * (Lx + LD * cos(t2y)) + sin(t1y) * (Ly * sin(t1x) + cos(t1x) * h))
+           - d1y * (d1y * (Ly * cos(t1y) * sin(t1x) - (Lx + LD * cos(t2y)) * sin(t1y)
+                           + cos(t1x) * cos(t1y) * h)
+                    + d1x * sin(t1y) * (Ly * cos(t1x) - sin(t1x) * h)))
+    return np.array([xdd, ydd, zdd])
+
+
+def test_jib_tip_acceleration_matches_paper_eqs_10_to_12_at_zero_slew():
+    rng = np.random.default_rng(1012)
+    for _ in range(100):
+        c = Config(Lx=rng.uniform(-1, 1), Ly=rng.uniform(-1, 1), Lz=rng.uniform(0, 1),
+                   L_O2D=rng.uniform(0.5, 2), theta2y=rng.uniform(10, 80))
+        ang, rate, acc = rng.uniform(-0.4, 0.4, 2), rng.uniform(-0.5, 0.5, 2), rng.uniform(-1, 1, 2)
+        m = ShipMotion.zeros(np.zeros(1))
+        m.angles[0, :2], m.rates[0, :2], m.accels[0, :2] = ang, rate, acc
+        ours = base_motion(crane_geometry(c), m).D_ddot[0]
+        np.testing.assert_allclose(
+            ours, paper_jib_tip_acceleration(c, *ang, *rate, *acc), atol=1e-12)
