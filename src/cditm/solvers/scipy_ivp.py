@@ -7,7 +7,6 @@ evaluation) but controlled by tolerances: a reference for convergence checks.
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from cditm import dynamics as dyn
 from cditm.errors import ConfigError
@@ -24,6 +23,8 @@ def solve_scipy(
     max_step: float = np.inf,
 ) -> Trajectory:
     """Integrate ``problem`` with ``solve_ivp(method, rtol, atol, max_step)``."""
+    from scipy.integrate import solve_ivp  # imported here: it costs 0.2 s at start-up
+
     if method not in SCIPY_METHODS:
         raise ConfigError(f"method={method!r} is not one of {', '.join(SCIPY_METHODS)}")
     for name, value in (("rtol", rtol), ("atol", atol)):
