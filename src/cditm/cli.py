@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import Any, NoReturn
 
@@ -16,6 +17,7 @@ from cditm import __version__
 from cditm.config import PARAMS, Config, load_toml, parse_assignment
 from cditm.errors import CditmError
 from cditm.laws import law_names
+from cditm.sea.options import add_sea_options, cmd_seastates, excitation_from_args
 from cditm.settings import RunSettings, load_run_settings
 from cditm.statics import TAGLINES, solve_statics
 
@@ -60,6 +62,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", action="append", default=[], metavar="FILE",
                    help="write the time series (.nc or .csv; repeatable)")
     p.add_argument("--plot", metavar="FILE.png", help="figure of swing and tensions")
+    add_sea_options(p)
+
+    p = sub.add_parser("seastates", help="the WMO sea-state code table (Hs, Tp)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
     return parser
 
 
@@ -159,10 +165,15 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from cditm.plotting import check_figure_path
 
         check_figure_path(args.plot)
-    result = simulate(
-        config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
-        method=run.method, window_start=run.window_start,
-    )
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = simulate(
+            config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
+            method=run.method, window_start=run.window_start,
+            excitation=excitation_from_args(args),
+        )
+    for w in dict.fromkeys(str(c.message) for c in caught):
+        print(f"cditm: warning: {w}", file=sys.stderr)
     if outs:
         ds = result.to_xarray()
         for path in outs:
@@ -184,7 +195,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS = {"params": cmd_params, "statics": cmd_statics, "simulate": cmd_simulate}
+COMMANDS = {"params": cmd_params, "statics": cmd_statics, "simulate": cmd_simulate,
+            "seastates": cmd_seastates}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

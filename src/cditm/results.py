@@ -37,6 +37,11 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "L_PS": ("m", "length of tagline III"),
     "theta1x": ("deg", "ship pitch"),
     "theta1y": ("deg", "ship roll"),
+    # written only when the excitation has them (irregular or recorded motion):
+    "theta1z": ("deg", "ship yaw"),
+    "sway": ("m", "ship origin translation along x0"),
+    "surge": ("m", "ship origin translation along y0 (the ship's long axis)"),
+    "heave": ("m", "ship origin translation along z0 (up)"),
 }
 SWING = ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial")
 TENSIONS = ("T1", "T2", "T3")

@@ -163,6 +163,11 @@ def assemble_result(
         "theta1x": np.degrees(motion.angles[:, 0]),
         "theta1y": np.degrees(motion.angles[:, 1]),
     }
+    if np.any(motion.angles[:, 2]):
+        data["theta1z"] = np.degrees(motion.angles[:, 2])
+    for k, name in enumerate(("sway", "surge", "heave")):
+        if np.any(motion.position[:, k]):
+            data[name] = motion.position[:, k].copy()
     data = {k: v + 0.0 for k, v in data.items()}  # no negative zeros in the output
     window = (window[0], min(window[1], float(t[-1])))
     return SimulationResult(

@@ -1,0 +1,287 @@
+"""Irregular ship motion from a sea state: wave spectrum -> vessel RAO -> random-phase record.
+
+The wave elevation at the ship origin and the ship response are sums of harmonic components
+(the random-phase method, e.g. DNV-RP-C205 section 3.5.3 and Faltinsen 1990, ch. 2)::
+
+    eta(t) = sum_k a_k cos(w_k t + eps_k),         a_k = sqrt(2 S(w_k) dw)
+    x_d(t) = sum_k a_k |H_d(w_k)| cos(w_k t + eps_k + arg H_d(w_k))
+
+with ``N`` equal bins of width ``dw`` over the band holding all but 0.1 % of the spectrum's
+energy at each end, the frequency ``w_k`` drawn uniformly inside bin ``k`` (so the record does
+not repeat after ``2 pi / dw``) and the phases ``eps_k`` uniform in ``[0, 2 pi)``, both from a
+``numpy.random.Generator`` seeded by the user. Rates and accelerations are the exact
+derivatives of the sum. With Froude scale ``lambda`` every frequency is multiplied by
+``sqrt(lambda)`` and every translation divided by ``lambda`` (angles unchanged).
+
+Speed: :meth:`IrregularMotion.sample` evaluates the sum in compiled code with a phasor
+recurrence (one complex rotation per component and sample, re-anchored with exact cos/sin
+every :data:`ANCHOR` samples) on the solver's evenly spaced time grids, and by direct cos/sin
+on any other times.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from cditm.errors import ConfigError
+from cditm.excitation import ShipMotion
+from cditm.sea import spectra
+from cditm.sea.states import sea_state_parameters
+from cditm.sea.vessel import DOF_SLOT, DOFS, ParametricVessel, RAOTable, froude_time_factor
+
+ANCHOR = 256  # samples between exact re-evaluations of the phasors
+SPECTRA = ("jonswap", "pm")
+SLOTS = ("theta1x", "theta1y", "theta1z", "sway", "surge", "heave")
+_SLOT_INDEX = {("angles", 0): 0, ("angles", 1): 1, ("angles", 2): 2,
+               ("position", 0): 3, ("position", 1): 4, ("position", 2): 5}
+
+
+@njit(cache=True, fastmath=True, nogil=True)
+def _sum_uniform(t0, h, n, omega, phase, cr, ci, out):  # pragma: no cover - compiled
+    """``out[j, s, 0:3]`` = value, rate, acceleration of slot ``s`` at ``t0 + j h``."""
+    n_slot, n_comp = cr.shape
+    zr = np.empty(n_comp)
+    zi = np.empty(n_comp)
+    rr = np.empty(n_comp)
+    ri = np.empty(n_comp)
+    w2 = np.empty(n_comp)
+    for k in range(n_comp):
+        rr[k] = math.cos(omega[k] * h)
+        ri[k] = math.sin(omega[k] * h)
+        w2[k] = omega[k] * omega[k]
+    for j in range(n):
+        if j % 256 == 0:
+            tj = t0 + j * h
+            for k in range(n_comp):
+                arg = omega[k] * tj + phase[k]
+                zr[k] = math.cos(arg)
+                zi[k] = math.sin(arg)
+        for s in range(n_slot):
+            x = 0.0
+            v = 0.0
+            a = 0.0
+            for k in range(n_comp):
+                p = cr[s, k] * zr[k] - ci[s, k] * zi[k]
+                q = cr[s, k] * zi[k] + ci[s, k] * zr[k]
+                x += p
+                v -= omega[k] * q
+                a -= w2[k] * p
+            out[j, s, 0] = x
+            out[j, s, 1] = v
+            out[j, s, 2] = a
+        for k in range(n_comp):
+            tr = zr[k] * rr[k] - zi[k] * ri[k]
+            zi[k] = zr[k] * ri[k] + zi[k] * rr[k]
+            zr[k] = tr
+
+
+@njit(cache=True, fastmath=True, nogil=True)
+def _sum_direct(t, omega, phase, cr, ci, out):  # pragma: no cover - compiled
+    """As :func:`_sum_uniform` at arbitrary times ``t`` (exact cos/sin per component)."""
+    n_slot, n_comp = cr.shape
+    for j in range(t.size):
+        for s in range(n_slot):
+            x = 0.0
+            v = 0.0
+            a = 0.0
+            for k in range(n_comp):
+                arg = omega[k] * t[j] + phase[k]
+                c = math.cos(arg)
+                sn = math.sin(arg)
+                p = cr[s, k] * c - ci[s, k] * sn
+                q = cr[s, k] * sn + ci[s, k] * c
+                x += p
+                v -= omega[k] * q
+                a -= omega[k] * omega[k] * p
+            out[j, s, 0] = x
+            out[j, s, 1] = v
+            out[j, s, 2] = a
+
+
+@dataclass(frozen=True)
+class SeaSpec:
+    """A short-term sea state and how to realise it.
+
+    Attributes
+    ----------
+    seed : int
+        Seed of the ``numpy.random.Generator`` drawing phases and frequencies (>= 0).
+    hs, tp : float, optional
+        Significant wave height [m] and peak period [s], full scale; default the
+        representative values of ``sea_state``.
+    sea_state : int, optional
+        WMO sea-state code 0-9 (:mod:`cditm.sea.states`).
+    spectrum : str
+        ``"jonswap"`` (default) or ``"pm"`` (Pierson-Moskowitz).
+    gamma : float, optional
+        JONSWAP peak enhancement; default the DNV-RP-C205 rule (:func:`spectra.dnv_gamma`).
+    heading : float, optional
+        Wave heading relative to the bow [deg] (0 following, 90 beam, 180 head); default 90
+        (beam seas, the paper's roll-dominated case) or the RAO table's only heading.
+    froude_scale : float
+        Full-scale / model length ratio lambda (1: full scale).
+    n_components : int
+        Number of harmonic components (frequency bins).
+    """
+
+    seed: int
+    hs: float | None = None
+    tp: float | None = None
+    sea_state: int | None = None
+    spectrum: str = "jonswap"
+    gamma: float | None = None
+    heading: float | None = None
+    froude_scale: float = 1.0
+    n_components: int = 200
+
+    def __post_init__(self) -> None:
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ConfigError(f"seed={self.seed!r} must be an integer >= 0")
+        if self.spectrum not in SPECTRA:
+            raise ConfigError(f"spectrum={self.spectrum!r} is not one of {', '.join(SPECTRA)}")
+        if self.sea_state is not None:
+            hs, tp = sea_state_parameters(self.sea_state, self.hs, self.tp)
+            object.__setattr__(self, "hs", hs)
+            object.__setattr__(self, "tp", tp)
+        if self.hs is None or self.tp is None:
+            raise ConfigError("give a sea state (--sea-state) or both Hs (--hs) and Tp (--tp)")
+        spectra._check(float(self.hs), float(self.tp))
+        if self.gamma is not None and self.spectrum == "pm":
+            raise ConfigError("gamma applies to the JONSWAP spectrum, not to 'pm'")
+        if self.heading is not None and not math.isfinite(self.heading):
+            raise ConfigError(f"heading={self.heading!r} deg must be finite")
+        froude_time_factor(self.froude_scale)
+        n = self.n_components
+        if isinstance(n, bool) or not isinstance(n, int) or not 8 <= n <= 5000:
+            raise ConfigError(f"n_components={n!r} must be an integer in [8, 5000]")
+
+    @property
+    def gamma_used(self) -> float:
+        """Peak enhancement actually used (1 for Pierson-Moskowitz)."""
+        if self.spectrum == "pm":
+            return 1.0
+        return self.gamma if self.gamma is not None else spectra.dnv_gamma(self.hs, self.tp)
+
+    def density(self, omega: np.ndarray) -> np.ndarray:
+        """Wave spectrum [m^2 s/rad] at full-scale ``omega`` [rad/s]."""
+        if self.spectrum == "pm":
+            return spectra.pierson_moskowitz(omega, self.hs, self.tp)
+        return spectra.jonswap(omega, self.hs, self.tp, self.gamma_used)
+
+
+@dataclass(frozen=True)
+class IrregularMotion:
+    """Excitation: ship motion of a vessel in an irregular sea (module docstring).
+
+    Build with :meth:`from_sea`. Attributes hold model-scale components: ``omega`` [rad/s],
+    ``phase`` [rad], wave amplitudes ``amplitude`` [m] and the complex coefficients
+    ``coef[s, k]`` of slot ``s`` of :data:`SLOTS` (rad, or m for translations).
+    """
+
+    spec: SeaSpec
+    vessel: Any
+    heading: float
+    omega: np.ndarray = field(repr=False)
+    phase: np.ndarray = field(repr=False)
+    amplitude: np.ndarray = field(repr=False)
+    coef: np.ndarray = field(repr=False)
+
+    @classmethod
+    def from_sea(cls, spec: SeaSpec, vessel: ParametricVessel | RAOTable | None = None
+                 ) -> IrregularMotion:
+        """Draw the components of ``spec`` for ``vessel`` (default :class:`ParametricVessel`)."""
+        vessel = vessel or ParametricVessel()
+        heading = spec.heading
+        if heading is None:
+            heading = (vessel.default_heading() if isinstance(vessel, RAOTable) else None)
+            heading = 90.0 if heading is None else heading
+        rng = np.random.default_rng(spec.seed)
+        n = spec.n_components
+        w_lo, w_hi = spectra.energy_band(spec.hs, spec.tp, spec.gamma_used)
+        dw = (w_hi - w_lo) / n
+        w_full = w_lo + dw * (np.arange(n) + rng.uniform(0.0, 1.0, n))
+        phase = rng.uniform(0.0, 2.0 * math.pi, n)
+        amp_full = np.sqrt(2.0 * spec.density(w_full) * dw)
+        raos = vessel.rao(w_full, heading)
+        if isinstance(vessel, RAOTable):
+            lo, hi = vessel.omega_range
+            s = spec.density(w_full)
+            outside = float(s[(w_full < lo) | (w_full > hi)].sum() / max(s.sum(), 1e-300))
+            if outside > 0.01:
+                warnings.warn(
+                    f"RAO table {vessel.source} covers {lo:g}-{hi:g} rad/s; {100 * outside:.1f} % "
+                    f"of the wave energy lies outside it and is taken with zero response",
+                    stacklevel=2)
+        scale = spec.froude_scale
+        coef = np.zeros((len(SLOTS), n), dtype=complex)
+        for dof in DOFS:
+            if dof in raos:
+                factor = 1.0 if DOF_SLOT[dof][0] == "angles" else 1.0 / scale
+                coef[_SLOT_INDEX[DOF_SLOT[dof]]] = amp_full * raos[dof] * factor
+        omega = w_full * math.sqrt(scale)
+        return cls(spec, vessel, float(heading), omega, phase, amp_full / scale, coef)
+
+    @property
+    def period(self) -> float:
+        """Peak period at model scale [s]."""
+        return self.spec.tp / math.sqrt(self.spec.froude_scale)
+
+    @property
+    def active_slots(self) -> tuple[int, ...]:
+        return tuple(s for s in range(len(SLOTS)) if np.any(self.coef[s] != 0))
+
+    def wave_elevation(self, t: np.ndarray) -> np.ndarray:
+        """Wave elevation at the ship origin [m] (model scale), by a direct sum of cosines."""
+        t = np.asarray(t, dtype=float)
+        return np.cos(np.multiply.outer(t, self.omega) + self.phase) @ self.amplitude
+
+    def sample(self, t: np.ndarray) -> ShipMotion:
+        """Ship motion at times ``t`` [s] (vectorised, compiled)."""
+        t = np.ascontiguousarray(t, dtype=float)
+        motion = ShipMotion.zeros(t)
+        slots = self.active_slots
+        if not slots or t.size == 0:
+            return motion
+        cr = np.ascontiguousarray(self.coef[list(slots)].real)
+        ci = np.ascontiguousarray(self.coef[list(slots)].imag)
+        out = np.empty((t.size, len(slots), 3))
+        n = t.size
+        h = (t[-1] - t[0]) / (n - 1) if n > 1 else 0.0
+        uniform = n > 1 and h > 0 and np.max(np.abs(t - (t[0] + h * np.arange(n)))) < 1e-9
+        if uniform:
+            _sum_uniform(t[0], h, n, self.omega, self.phase, cr, ci, out)
+        else:
+            _sum_direct(t, self.omega, self.phase, cr, ci, out)
+        for col, s in enumerate(slots):
+            if s < 3:
+                motion.angles[:, s], motion.rates[:, s], motion.accels[:, s] = out[:, col].T
+            else:
+                motion.position[:, s - 3], motion.velocity[:, s - 3], \
+                    motion.acceleration[:, s - 3] = out[:, col].T
+        return motion
+
+    def describe(self) -> dict[str, float | int | str]:
+        sp = self.spec
+        where = f"sea state {sp.sea_state} " if sp.sea_state is not None else ""
+        name = "JONSWAP" if sp.spectrum == "jonswap" else "Pierson-Moskowitz"
+        gamma = f" gamma {sp.gamma_used:.3g}" if sp.spectrum == "jonswap" else ""
+        scale = f", Froude scale 1:{sp.froude_scale:g}" if sp.froude_scale != 1 else ""
+        out: dict[str, float | int | str] = {
+            "excitation": "irregular",
+            "label": f"irregular {where}(Hs {sp.hs:g} m, Tp {sp.tp:g} s), {name}{gamma}, "
+                     f"heading {self.heading:g} deg{scale}, seed {sp.seed}",
+            "seed": sp.seed,
+            "sea_state": -1 if sp.sea_state is None else sp.sea_state,
+            "hs_m": sp.hs, "tp_s": sp.tp, "spectrum": sp.spectrum, "gamma": sp.gamma_used,
+            "heading_deg": self.heading, "froude_scale": sp.froude_scale,
+            "n_components": sp.n_components,
+            "omega_min_rad_s": float(self.omega.min()), "omega_max_rad_s": float(self.omega.max()),
+        }
+        out.update(self.vessel.describe())
+        return out
