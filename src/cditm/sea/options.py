@@ -62,8 +62,9 @@ def cmd_seastates(args: argparse.Namespace) -> int:
     """Print the WMO sea-state code table."""
     rows = [s.as_dict() for s in SEA_STATES]
     if args.json:
-        print(json.dumps({"source_codes": WMO_SOURCE, "source_representative": REPRESENTATIVE_SOURCE,
-                          "sea_states": rows}, indent=2, allow_nan=False))
+        out = {"source_codes": WMO_SOURCE, "source_representative": REPRESENTATIVE_SOURCE,
+               "sea_states": rows}
+        print(json.dumps(out, indent=2, allow_nan=False))
         return 0
     print(f"{'code':<5}{'description':<19}{'Hs range [m]':<14}{'Hs [m]':>8}{'Tp [s]':>8}")
     for s in SEA_STATES:
