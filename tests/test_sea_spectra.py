@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -20,7 +21,7 @@ def _m0(fun, tp):
     wp = 2 * math.pi / tp
     edges = [1e-6 * wp, 0.5 * wp, 0.9 * wp, wp, 1.1 * wp, 2 * wp, 10 * wp, np.inf]
     return math.fsum(integrate.quad(lambda w: float(fun(np.array([w]))[0]), a, b,
-                                    limit=200, epsrel=1e-10)[0] for a, b in zip(edges, edges[1:]))
+                                    limit=200, epsrel=1e-10)[0] for a, b in itertools.pairwise(edges))
 
 
 @settings(max_examples=25, deadline=None)
@@ -102,7 +103,7 @@ def test_bad_spectrum_parameters():
 
 def test_sea_state_table():
     assert [s.code for s in SEA_STATES] == list(range(10))
-    for a, b in zip(SEA_STATES, SEA_STATES[1:]):
+    for a, b in itertools.pairwise(SEA_STATES):
         assert a.hs_max == b.hs_min  # contiguous ranges
     for s in SEA_STATES:
         if s.hs is not None:
