@@ -21,7 +21,8 @@ def _m0(fun, tp):
     wp = 2 * math.pi / tp
     edges = [1e-6 * wp, 0.5 * wp, 0.9 * wp, wp, 1.1 * wp, 2 * wp, 10 * wp, np.inf]
     return math.fsum(integrate.quad(lambda w: float(fun(np.array([w]))[0]), a, b,
-                                    limit=200, epsrel=1e-10)[0] for a, b in itertools.pairwise(edges))
+                                    limit=200, epsrel=1e-10)[0]
+                     for a, b in itertools.pairwise(edges))
 
 
 @settings(max_examples=25, deadline=None)
