@@ -157,6 +157,13 @@ def assemble_result(
         "theta1x": np.degrees(obs[:, dyn.OBS_SHIP_ANGLES]),
         "theta1y": np.degrees(obs[:, dyn.OBS_SHIP_ANGLES + 1]),
     }
+    yaw = obs[:, dyn.OBS_SHIP_ANGLES + 2]
+    if np.any(yaw):
+        data["theta1z"] = np.degrees(yaw)
+    for k, name in enumerate(("sway", "surge", "heave")):
+        origin = obs[:, dyn.OBS_ORIGIN + k]
+        if np.any(origin):
+            data[name] = origin.copy()
     data = {k: v + 0.0 for k, v in data.items()}  # no negative zeros in the output
     window = (window[0], min(window[1], float(t[-1])))
     return SimulationResult(
