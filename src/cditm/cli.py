@@ -118,13 +118,21 @@ def cmd_statics(args: argparse.Namespace) -> int:
     print("static equilibrium, hoist vertical, ship at rest (eq. 24 pre-tensions)")
     for k in range(3):
         f, d = f"F{k + 1}s", f"delta{k + 1}"
-        tag = lambda n: " (derived)" if n in st.derived else ""  # noqa: E731
-        print(f"  tagline {TAGLINES[k]:<4} {f} = {st.F_s[k]:9.4f} N{tag(f):<11} "
-              f"{d} = {st.delta[k]:8.4f} N{tag(d):<11} band {st.F_s[k] - st.delta[k]:.4f}"
-              f"-{st.F_s[k] + st.delta[k]:.4f} N  length {st.lengths[k]:.4f} m")
+        lo, hi = st.F_s[k] - st.delta[k], st.F_s[k] + st.delta[k]
+        print(f"  tagline {TAGLINES[k]:<4} {f} = {st.F_s[k]:9.4f} N{_derived_tag(f, st):<11} "
+              f"{d} = {st.delta[k]:8.4f} N{_derived_tag(d, st):<11} band {lo:.4f}"
+              f"-{hi:.4f} N  length {st.lengths[k]:.4f} m")
     print(f"  hoist tension = {st.hoist_tension:.4f} N "
           f"(payload weight {config.m_P * config.g:.4f} N)")
     return 0
+
+
+def _derived_tag(name: str, statics: Any) -> str:
+    return " (derived)" if name in statics.derived else ""
+
+
+def _num(value: float | None) -> str:
+    return f"{value:10.4f}" if value is not None else f"{'-':>10}"
 
 
 def _format_summary(s: dict[str, Any], t_end: float) -> str:
@@ -139,13 +147,12 @@ def _format_summary(s: dict[str, Any], t_end: float) -> str:
         window,
         f"{'swing [deg]':<16}{'max':>10}{'min':>10}{'range':>10}{'rms':>10}",
     ]
-    fmt = lambda v: f"{v:10.4f}" if v is not None else f"{'-':>10}"  # noqa: E731
     for name in ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial"):
         m = s[name]
-        lines.append(f"{name:<16}{fmt(m['max'])}{fmt(m['min'])}{fmt(m['range'])}{fmt(m['rms'])}")
+        lines.append(f"{name:<16}{_num(m['max'])}{_num(m['min'])}{_num(m['range'])}{_num(m['rms'])}")
     lines.append(f"{'tension [N]':<16}{'min':>10}{'max':>10}")
     for name, m in s["tension_N"].items():
-        lines.append(f"{name:<16}{fmt(m['min'])}{fmt(m['max'])}")
+        lines.append(f"{name:<16}{_num(m['min'])}{_num(m['max'])}")
     for w in s["warnings"]:
         lines.append(f"warning: {w}")
     sol = s["solver"]

@@ -140,7 +140,7 @@ class SimulationResult:
             "samples_in_window": int(mask.sum()),
         }
         for name in SWING:
-            out[name] = {k: v for k, v in metrics.signal_metrics(self.data[name][mask]).items()}
+            out[name] = metrics.signal_metrics(self.data[name][mask])
             out[name]["unit"] = "deg"
         out["tension_N"] = {
             name: metrics.extremes(self.data[name][mask]) for name in (*TENSIONS, "hoist_tension")

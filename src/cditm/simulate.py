@@ -56,7 +56,7 @@ def build_problem(
         sample_dt=float(sample_dt),
         psi_o_limit=math.radians(psi_o_limit_deg),
     )
-    problem.n_samples  # noqa: B018 - validates t_end against sample_dt early
+    _ = problem.n_samples  # validates t_end against sample_dt before any work
     return problem, statics
 
 
