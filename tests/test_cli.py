@@ -27,6 +27,9 @@ EXPECTED_UNITS = {
     **{n: "N" for n in ("F1s", "F2s", "F3s", "delta1", "delta2", "delta3")},
     "m_P": "kg", "g": "m/s^2", "c_damp": "N s/m", "period": "s",
     "dpsi_i0": "deg/s", "dpsi_o0": "deg/s",
+    "winch_r": "m", "winch_J": "kg m^2", "winch_c": "N m s/rad", "k_tagline": "N/m",
+    "winch_speed_bw": "rad/s", "winch_tension_bw": "rad/s", "winch_v_max": "m/s",
+    "winch_tau_max": "N m",
 }
 TABLE1 = {
     "L_PD": 1.2, "L_O2D": 1.2, "L_O2E": 1.2, "L_EF": 0.5, "L_O2H": 0.32, "L_HM": 0.25,
@@ -83,16 +86,20 @@ def test_params_text_lists_every_parameter_with_value_and_unit(capsys):
     assert rc == 0 and err == ""
     lines = out.splitlines()
     assert lines[0].split()[:4] == ["name", "value", "unit", "allowed"]
-    rows = {line[:12].strip(): line for line in lines[1:]}
+    # columns from the header: name, value (right-aligned, ends at 'value'), unit, allowed
+    head = lines[0]
+    v_end = head.index("value") + len("value")
+    u0, a0 = head.index("unit"), head.index("allowed")
+    rows = {line[:u0].split()[0]: line for line in lines[1:]}
     assert set(rows) == set(EXPECTED_UNITS)
     assert len(lines) == 1 + len(EXPECTED_UNITS)
     for name, line in rows.items():
-        value, unit = line[13:23].strip(), line[24:31].strip()
+        value, unit = line[v_end - 10:v_end].strip(), line[u0:a0].strip()
         assert unit == EXPECTED_UNITS[name], name
         if name in TABLE1:
             assert float(value) == pytest.approx(TABLE1[name], rel=1e-6), name
-    assert float(rows["F2s"][13:23]) == pytest.approx(10.94, abs=0.01)
-    assert float(rows["delta3"][13:23]) == pytest.approx(3.01, abs=0.01)
+    assert float(rows["F2s"][v_end - 10:v_end]) == pytest.approx(10.94, abs=0.01)
+    assert float(rows["delta3"][v_end - 10:v_end]) == pytest.approx(3.01, abs=0.01)
 
 
 def test_params_json_lists_every_parameter(capsys):

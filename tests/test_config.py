@@ -23,14 +23,16 @@ TABLE1 = {
     "c_damp": 2000.0, "theta1y_amp": 6.0, "theta1x_amp": 0.0, "period": 6.0,
 }
 DERIVED = ("F2s", "F3s", "delta2", "delta3")
-POSITIVE = ("L_PD", "L_O2D", "L_O2E", "L_EF", "L_HM", "L_MN", "m_P", "g", "F1s", "period")
+POSITIVE = ("L_PD", "L_O2D", "L_O2E", "L_EF", "L_HM", "L_MN", "m_P", "g", "F1s", "period",
+            "winch_r", "winch_J", "k_tagline", "winch_speed_bw", "winch_tension_bw",
+            "winch_v_max", "winch_tau_max")
 
 # Documented allowed ranges: name -> (lo, hi, lo_open, hi_open).
 INF = math.inf
 RANGES = {name: (0.0, INF, True, True) for name in (*POSITIVE, "F2s", "F3s")}
 RANGES |= {name: (-INF, INF, True, True) for name in ("Lx", "Ly", "Lz", "dpsi_i0", "dpsi_o0")}
 RANGES |= {name: (0.0, INF, False, True) for name in ("L_O2H", "delta1", "delta2", "delta3",
-                                                       "c_damp")}
+                                                       "c_damp", "winch_c")}
 RANGES |= {
     "beta1": (0.0, 180.0, False, True), "beta2": (-90.0, 90.0, False, False),
     "theta2y": (0.0, 90.0, False, True), "theta2z": (-180.0, 180.0, False, False),
@@ -42,6 +44,8 @@ SECTION_OF = {
                                "Lx", "Ly", "Lz", "beta1", "beta2", "theta2y", "theta2z")},
     "m_P": "payload", "g": "payload",
     **{n: "tension" for n in ("F1s", "F2s", "F3s", "delta1", "delta2", "delta3", "c_damp")},
+    **{n: "winch" for n in ("winch_r", "winch_J", "winch_c", "k_tagline", "winch_speed_bw",
+                            "winch_tension_bw", "winch_v_max", "winch_tau_max")},
     **{n: "ship" for n in ("theta1x_amp", "theta1y_amp", "period")},
     **{n: "initial" for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")},
 }
@@ -332,7 +336,7 @@ def test_valid_configs_round_trip(values):
 @given(values=VALID_VALUES)
 def test_valid_configs_round_trip_through_toml(values, tmp_path_factory):
     lines = []
-    for section in ("geometry", "payload", "tension", "ship", "initial"):
+    for section in ("geometry", "payload", "tension", "winch", "ship", "initial"):
         lines.append(f"[{section}]")
         for name, value in values.items():
             if SECTION_OF[name] == section:

@@ -94,10 +94,14 @@ def cmd_params(args: argparse.Namespace) -> int:
     if args.json:
         _print_json(rows)
         return 0
-    print(f"{'name':<12} {'value':>10} {'unit':<7} {'allowed':<22} meaning")
+    nw = max(12, *(len(r["name"]) for r in rows))
+    uw = max(7, *(len(r["unit"]) for r in rows))
+    aw = max(22, *(len(r["allowed"]) for r in rows))
+    print(f"{'name':<{nw}} {'value':>10} {'unit':<{uw}} {'allowed':<{aw}} meaning")
     for r in rows:
         value = "-" if r["value"] is None else f"{r['value']:.6g}"
-        print(f"{r['name']:<12} {value:>10} {r['unit']:<7} {r['allowed']:<22} {r['meaning']}")
+        print(f"{r['name']:<{nw}} {value:>10} {r['unit']:<{uw}} {r['allowed']:<{aw}} "
+              f"{r['meaning']}")
     return 0
 
 

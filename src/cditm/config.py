@@ -125,6 +125,25 @@ PARAMS: tuple[ParamSpec, ...] = (
               "tension threshold of tagline III (delta1 * F3s / F1s unless set)", lo=0.0),
     ParamSpec("c_damp", 2000.0, "N s/m", "tension", "damping gain of the eq. 24 tension law",
               lo=0.0),
+    # winch-driven taglines (eqs. 22-23; laws winch, winch-deadband, winch-tracking). Not in
+    # the paper: assumed values for the lab rig (1.2 m jib, 25 kg payload, 8-51 N tensions),
+    # the same winch and rope on all three taglines (README, "Winch-driven taglines").
+    _pos("winch_r", 0.05, "m", "winch",
+         "winch drum radius r (eq. 22; assumed: 0.1 m drum, 2.55 N m at 51 N)"),
+    _pos("winch_J", 2e-3, "kg m^2", "winch",
+         "winch inertia J at the drum (eq. 22; assumed: drum + hydraulic motor rotor)"),
+    ParamSpec("winch_c", 0.01, "N m s/rad", "winch",
+              "winch viscous friction c (eq. 22; assumed: 0.1 N m at 10 rad/s)", lo=0.0),
+    _pos("k_tagline", 1e4, "N/m", "winch",
+         "tagline stiffness k (eq. 23; assumed: rope + load cell + knuckle jib, 4 mm at 40 N)"),
+    _pos("winch_speed_bw", 60.0, "rad/s", "winch",
+         "speed-loop bandwidth of valve + motor (assumed: about 10 Hz, 17 ms lag)"),
+    _pos("winch_tension_bw", 15.0, "rad/s", "winch",
+         "tension-loop bandwidth (assumed: winch_speed_bw / 4, a critically damped cascade)"),
+    _pos("winch_v_max", 0.5, "m/s", "winch",
+         "valve line-speed limit r |q'| (assumed: 10 rad/s at r = 0.05 m)"),
+    _pos("winch_tau_max", 5.0, "N m", "winch",
+         "winch torque limit (assumed: 100 N line pull at r = 0.05 m, 2x the 51 N band top)"),
     # regular ship motion (Table 1: theta1y = 6 sin(pi t / 3))
     ParamSpec("theta1x_amp", 0.0, "deg", "ship", "ship pitch amplitude (about x1)",
               lo=-45.0, hi=45.0),
@@ -188,6 +207,14 @@ class Config:
     delta2: float | None = None
     delta3: float | None = None
     c_damp: float = 2000.0
+    winch_r: float = 0.05
+    winch_J: float = 2e-3
+    winch_c: float = 0.01
+    k_tagline: float = 1e4
+    winch_speed_bw: float = 60.0
+    winch_tension_bw: float = 15.0
+    winch_v_max: float = 0.5
+    winch_tau_max: float = 5.0
     theta1x_amp: float = 0.0
     theta1y_amp: float = 6.0
     period: float = 6.0
@@ -309,7 +336,7 @@ def load_toml(path: str | Path, run_sections: tuple[str, ...] = ("run",)) -> Con
     """Build a :class:`Config` from a TOML file.
 
     The file holds parameters either at top level or in the sections ``[geometry]``,
-    ``[payload]``, ``[tension]``, ``[ship]`` and ``[initial]``; sections named in
+    ``[payload]``, ``[tension]``, ``[winch]``, ``[ship]`` and ``[initial]``; sections named in
     ``run_sections`` (solver settings, read by :func:`cditm.run.load_run_settings`) are
     skipped here.
     """

@@ -19,6 +19,10 @@ The right-hand side is compiled with numba and allocation-free; the base motion 
 anchors) comes precomputed, one row per time (:mod:`cditm.kinematics`). Tension laws are
 selected by an integer code (:mod:`cditm.laws`); the tension of a tagline is the law's demand
 clamped at zero, since a tagline cannot push.
+
+Winch-driven laws (:mod:`cditm.winch`, eqs. 22-23) carry their own states after the pendulum's,
+``y[4:7] = q_1..q_3`` (winch angles, hauling in positive) [rad] and ``y[7:10]`` their speeds
+[rad/s]; :func:`law_state_derivatives` writes their derivatives. The ideal laws skip it.
 """
 
 from __future__ import annotations
@@ -36,8 +40,24 @@ P_C = 9  # damping gain [N s/m]
 P_LAW = 10  # first law-specific parameter
 N_BASE_PARAMS = 10
 
-# Law codes (kernel branches).
+# Law codes (kernel branches). Codes >= LAW_WINCH_DEADBAND have winch states.
 LAW_NONE, LAW_CONSTANT, LAW_DAMPING = 0, 1, 2
+LAW_WINCH_DEADBAND, LAW_WINCH_TRACKING = 3, 4
+
+# Winch parameters, after the base ones (cditm.winch.WinchLaw.law_parameters).
+W_R = P_LAW  # drum radius r [m]
+W_J = P_LAW + 1  # winch inertia J [kg m^2]
+W_C = P_LAW + 2  # winch viscous friction c [N m s/rad]
+W_K = P_LAW + 3  # tagline stiffness k [N/m]
+W_SPEED_BW = P_LAW + 4  # speed-loop bandwidth [rad/s]
+W_TENSION_BW = P_LAW + 5  # tension-loop bandwidth [rad/s]
+W_VMAX = P_LAW + 6  # line-speed limit [m/s]
+W_TAUMAX = P_LAW + 7  # torque limit [N m]
+W_LS = P_LAW + 8  # static tagline lengths L_ks [m] (3)
+W_ES = P_LAW + 11  # static pre-stretch F_ks / k [m] (3; eq. 23's Delta L_is)
+N_WINCH_PARAMS = 14
+Y_Q = 4  # first winch angle in the state
+Y_W = 7  # first winch speed in the state
 
 # Observation vector layout, written by `rhs` for every evaluation.
 OBS_T = 0  # applied tensions T1..T3 [N]
@@ -50,7 +70,11 @@ OBS_P = 13  # payload position, inertial [m]
 OBS_PSI_CRANE = 16  # crane-frame swing psi_i, psi_o [rad] (eq. 1)
 OBS_SHIP_ANGLES = 18  # ship pitch, roll, yaw [rad]
 OBS_ORIGIN = 21  # ship origin O1 [m]
-N_OBS = 24
+OBS_LAW = 24  # law observations, written by `rhs` for winch laws only (zero otherwise):
+OBS_STRETCH = 24  # tagline stretch, eq. 23's bracket [m] (negative: slack)
+OBS_TAU = 27  # winch torque tau_k [N m] (eq. 22)
+OBS_TREF = 30  # tension the controller drives toward [N]
+N_OBS = 33
 
 N_PENDULUM_STATES = 4
 
@@ -65,7 +89,65 @@ def law_tension(code, k, p, length, ldot, y):  # pragma: no cover - compiled
     if code == LAW_DAMPING:
         delta = p[P_DELTA + k]
         return p[P_FS + k] + min(max(p[P_C] * ldot, -delta), delta)
+    if code >= LAW_WINCH_DEADBAND:
+        # eq. 23: k (r q + Delta L_d + Delta L_s), Delta L_d = L - L_s; negative means slack
+        return p[W_K] * (p[W_R] * y[Y_Q + k] + (length - p[W_LS + k]) + p[W_ES + k])
     return 0.0
+
+
+@njit(cache=True, nogil=True)
+def law_state_derivatives(code, p, y, dy, obs):  # pragma: no cover - compiled
+    """Winch dynamics (eq. 22) and controllers, from the tensions already in ``obs``.
+
+    ``J q'' + c q' + r |F| = tau``. The torque comes from a load-compensated speed loop
+    (a proportional valve on a hydraulic motor): ``tau = r |F| + c q' + J w_b (q'_cmd - q')``,
+    clipped to +-tau_max, so the winch follows its speed command with time constant 1/w_b
+    until the torque saturates. The speed command, clipped to the line-speed limit, is
+    ``r q'_cmd = -(dL/dt + (w_T / k) e)`` with ``e`` the tension error: it follows the
+    payload (dL/dt feed-forward) and removes the error at the tension-loop bandwidth w_T.
+
+    * dead band (rig, Section V): ``e`` is the excursion beyond the eq. 24 band
+      ``[F_s - delta, F_s + delta]``; inside the band the valve is closed (``q'_cmd = 0``).
+    * tracking: ``e = |F| - F_ref`` with ``F_ref = F_s + clip(c_damp dL/dt, -delta, delta)``,
+      the eq. 24 damping command.
+    """
+    if code < LAW_WINCH_DEADBAND:
+        return
+    r = p[W_R]
+    inertia = p[W_J]
+    fric = p[W_C]
+    gain = p[W_TENSION_BW] / p[W_K]
+    w_lim = p[W_VMAX] / r
+    tau_lim = p[W_TAUMAX]
+    for k in range(3):
+        tension = obs[OBS_T + k]
+        ldot = obs[OBS_LDOT + k]
+        w = y[Y_W + k]
+        fs = p[P_FS + k]
+        delta = p[P_DELTA + k]
+        if code == LAW_WINCH_TRACKING:
+            ref = fs + min(max(p[P_C] * ldot, -delta), delta)
+            w_cmd = -(ldot + gain * (tension - ref)) / r
+        else:
+            lo = fs - delta
+            hi = fs + delta
+            if tension > hi:
+                ref = hi
+                w_cmd = -(ldot + gain * (tension - hi)) / r
+            elif tension < lo:
+                ref = lo
+                w_cmd = -(ldot + gain * (tension - lo)) / r
+            else:
+                ref = tension
+                w_cmd = 0.0
+        w_cmd = min(max(w_cmd, -w_lim), w_lim)
+        tau = r * tension + fric * w + inertia * p[W_SPEED_BW] * (w_cmd - w)
+        tau = min(max(tau, -tau_lim), tau_lim)
+        dy[Y_Q + k] = w
+        dy[Y_W + k] = (tau - fric * w - r * tension) / inertia
+        obs[OBS_STRETCH + k] = obs[OBS_DEMAND + k] / p[W_K]
+        obs[OBS_TAU + k] = tau
+        obs[OBS_TREF + k] = ref
 
 
 @njit(cache=True, nogil=True)
@@ -136,6 +218,8 @@ def rhs(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
     obs[OBS_HOIST] = mass * (ux * ax + uy * ay + uz * az) + mass * length * (
         co * co * wi * wi + wo * wo
     )
+    if code >= LAW_WINCH_DEADBAND:
+        law_state_derivatives(code, p, y, dy, obs)
 
 
 @njit(cache=True, nogil=True)
@@ -146,12 +230,14 @@ def observe(states, base, rows, p, code, obs_out):  # pragma: no cover - compile
     crane-frame swing ``r2 = R02 (P - D)`` inverted as in eq. 1, and the ship motion.
     """
     dy = np.empty(states.shape[1])
-    obs = np.empty(N_OBS)
+    obs = np.zeros(N_OBS)
     length = p[P_L]
     for j in range(states.shape[0]):
         row = rows[j]
         rhs(states[j], base, row, p, code, dy, obs)
         for q in range(N_RHS_OBS):
+            obs_out[j, q] = obs[q]
+        for q in range(OBS_LAW, N_OBS):
             obs_out[j, q] = obs[q]
         psi_i, psi_o = states[j, 0], states[j, 1]
         co = math.cos(psi_o)

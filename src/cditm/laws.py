@@ -15,6 +15,9 @@ Laws
 ``damping``
     Eq. 24 in its ideal form, ``|F_k| = F_ks + clip(c dL_k/dt, -delta_k, delta_k)``: inside the
     band the tension always takes energy out of the swing.
+``winch-deadband`` (alias ``winch``), ``winch-tracking``
+    Winch-driven elastic taglines (eqs. 22-23) under the rig's dead-band control or tracking
+    the eq. 24 damping command (:mod:`cditm.winch`).
 """
 
 from __future__ import annotations
@@ -29,6 +32,7 @@ from cditm import dynamics as dyn
 from cditm.config import Config, unknown_name_message
 from cditm.errors import ConfigError
 from cditm.statics import Statics, solve_statics
+from cditm.winch import WinchLaw
 
 
 class TensionLaw(Protocol):
@@ -120,6 +124,9 @@ def register_law(name: str, factory: Callable[[Config], TensionLaw]) -> None:
 register_law("none", lambda config: NoTaglines())
 register_law("constant", lambda config: ConstantTension())
 register_law("damping", lambda config: DampingTension())
+register_law("winch", lambda config: WinchLaw.from_config(config, "deadband"))
+register_law("winch-deadband", lambda config: WinchLaw.from_config(config, "deadband"))
+register_law("winch-tracking", lambda config: WinchLaw.from_config(config, "tracking"))
 
 
 def law_names() -> tuple[str, ...]:

@@ -82,6 +82,9 @@ class SimulationResult:
         have had to push).
     states : ndarray, shape (n, n_state)
         Raw solver state at ``t``: inertial swing [rad], its rates [rad/s], law states (SI).
+    law_report : dict
+        What a law with states reports (winch laws: band adherence, winch duty and slack
+        events, :func:`cditm.winch.winch_report`); empty for the ideal laws.
     """
 
     t: np.ndarray
@@ -97,6 +100,7 @@ class SimulationResult:
     window: tuple[float, float]
     tension_demand: np.ndarray = field(repr=False)
     states: np.ndarray = field(repr=False)
+    law_report: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "t":
@@ -109,7 +113,15 @@ class SimulationResult:
         return self.status == 0
 
     def tension_warnings(self) -> list[str]:
-        """One line per tagline whose law demanded a negative (pushing) tension."""
+        """One line per tagline whose law demanded a negative (pushing) tension.
+
+        For the winch laws a negative demand is a slack rope: one line per tagline that went
+        slack, from the interpolated slack events.
+        """
+        if self.law_report:
+            from cditm.winch import slack_warnings
+
+            return slack_warnings(self.law_report)
         lines = []
         for k in range(3):
             spans = metrics.intervals(self.t, self.tension_demand[:, k] < 0.0)
@@ -142,6 +154,8 @@ class SimulationResult:
         }
         if self.statics is not None:
             out["statics_N"] = self.statics.as_dict()
+        if self.law_report:
+            out["winch"] = self.law_report
         out["warnings"] = self.tension_warnings()
         out["solver"] = self.solver
         return _json_ready(out)

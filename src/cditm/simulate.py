@@ -17,6 +17,7 @@ from cditm.kinematics import swing_angles, swing_unit_vector
 from cditm.laws import TensionLaw, law_statics, make_law, pack_parameters
 from cditm.results import VARIABLES, SimulationResult
 from cditm.solvers import SCIPY_METHODS, Problem, Trajectory, solve_rk4, solve_scipy
+from cditm.winch import winch_report, winch_variables
 
 METHODS = ("rk4", *SCIPY_METHODS)
 DEFAULT_PSI_O_LIMIT_DEG = 85.0
@@ -81,7 +82,8 @@ def simulate(
     config : Config, optional
         Model parameters (default: Table 1).
     law : str or TensionLaw
-        Tension law: ``"none"``, ``"constant"``, ``"damping"`` (eq. 24) or a law object.
+        Tension law: ``"none"``, ``"constant"``, ``"damping"`` (eq. 24), ``"winch"`` (=
+        ``"winch-deadband"``), ``"winch-tracking"`` (eqs. 22-23) or a law object.
     t_end : float
         Duration [s].
     excitation : Excitation, optional
@@ -158,9 +160,16 @@ def assemble_result(
         "theta1y": np.degrees(obs[:, dyn.OBS_SHIP_ANGLES + 1]),
     }
     data = {k: v + 0.0 for k, v in data.items()}  # no negative zeros in the output
+    units = dict(VARIABLES)
     window = (window[0], min(window[1], float(t[-1])))
+    report: dict[str, Any] = {}
+    if problem.code >= dyn.LAW_WINCH_DEADBAND:
+        extra, extra_units = winch_variables(traj.states, obs, float(problem.params[dyn.W_R]))
+        data |= extra
+        units |= extra_units
+        report = winch_report(t, data, statics, window)
     return SimulationResult(
-        t=t, data=data, units=dict(VARIABLES), config=config, law=law.describe(),
+        t=t, data=data, units=units, config=config, law=law.describe(), law_report=report,
         excitation=excitation.describe(), statics=statics, status=traj.status,
         message=traj.message, solver=solver, window=window,
         tension_demand=obs[:, dyn.OBS_DEMAND:dyn.OBS_DEMAND + 3].copy(),

@@ -3,7 +3,9 @@
 The base motion is sampled once per chunk of steps on the half-step grid (the three times an
 RK4 step reads), so the compiled loop never calls back into Python and memory stays bounded for
 long runs. The step must divide the output interval; the default step is chosen so that the
-damping law's linear regime stays well inside RK4's stability region (``dt c_damp / m_P <= 1``).
+damping law's linear regime stays well inside RK4's stability region (``dt c_damp / m_P <= 1``),
+and for the winch laws so that the fastest rope, winch or loop rate ``w`` has ``dt w <= 0.5``
+(:func:`cditm.winch.fastest_rate`).
 """
 
 from __future__ import annotations
@@ -71,6 +73,10 @@ def default_dt(sample_dt: float, params: np.ndarray, code: int) -> float:
     dt_max = DEFAULT_MAX_DT
     if code == dyn.LAW_DAMPING and params[dyn.P_C] > 0:
         dt_max = min(dt_max, params[dyn.P_M] / params[dyn.P_C])
+    elif code >= dyn.LAW_WINCH_DEADBAND:
+        from cditm.winch import STEP_SAFETY, fastest_rate
+
+        dt_max = min(dt_max, STEP_SAFETY / fastest_rate(params, code))
     return sample_dt / math.ceil(sample_dt / dt_max - 1e-9)
 
 
