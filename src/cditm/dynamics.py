@@ -89,10 +89,16 @@ def law_tension(code, k, p, length, ldot, y):  # pragma: no cover - compiled
     if code == LAW_DAMPING:
         delta = p[P_DELTA + k]
         return p[P_FS + k] + min(max(p[P_C] * ldot, -delta), delta)
-    if code >= LAW_WINCH_DEADBAND:
-        # eq. 23: k (r q + Delta L_d + Delta L_s), Delta L_d = L - L_s; negative means slack
-        return p[W_K] * (p[W_R] * y[Y_Q + k] + (length - p[W_LS + k]) + p[W_ES + k])
     return 0.0
+
+
+@njit(cache=True, nogil=True)
+def winch_tension(k, p, length, y):  # pragma: no cover - compiled
+    """Tension of winch-driven tagline ``k`` before clamping at zero [N] (eq. 23).
+
+    ``k (r q + Delta L_d + Delta L_s)`` with ``Delta L_d = L - L_s``; negative means slack.
+    """
+    return p[W_K] * (p[W_R] * y[Y_Q + k] + (length - p[W_LS + k]) + p[W_ES + k])
 
 
 @njit(cache=True, nogil=True)
@@ -152,7 +158,21 @@ def law_state_derivatives(code, p, y, dy, obs):  # pragma: no cover - compiled
 
 @njit(cache=True, nogil=True)
 def rhs(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
-    """Write ``dy/dt`` of state ``y`` and the observations ``obs`` at base row ``row``.
+    """Write ``dy/dt`` of state ``y`` (law states included) and the observations ``obs``.
+
+    :func:`rhs_core`, then for a law with states :func:`law_state_derivatives`.
+    """
+    rhs_core(y, base, row, p, code, dy, obs)
+    if code >= LAW_WINCH_DEADBAND:
+        law_state_derivatives(code, p, y, dy, obs)
+
+
+@njit(cache=True, nogil=True)
+def rhs_core(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
+    """Write ``dy/dt`` of the pendulum states and the observations ``obs`` at base row ``row``.
+
+    Complete for the ideal laws (no states of their own); the compiled RK4 loop of those laws
+    calls it directly, which keeps the law-state hook out of their hot loop.
 
     Parameters
     ----------
@@ -197,7 +217,10 @@ def rhs(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
             + ny * (base[row, 19 + 3 * k] - vy)
             + nz * (base[row, 20 + 3 * k] - vz)
         )
-        demand = law_tension(code, k, p, lk, ldot, y)
+        if code >= LAW_WINCH_DEADBAND:
+            demand = winch_tension(k, p, lk, y)
+        else:
+            demand = law_tension(code, k, p, lk, ldot, y)
         tension = demand if demand > 0.0 else 0.0
         fx += tension * nx
         fy += tension * ny
@@ -218,8 +241,6 @@ def rhs(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
     obs[OBS_HOIST] = mass * (ux * ax + uy * ay + uz * az) + mass * length * (
         co * co * wi * wi + wo * wo
     )
-    if code >= LAW_WINCH_DEADBAND:
-        law_state_derivatives(code, p, y, dy, obs)
 
 
 @njit(cache=True, nogil=True)

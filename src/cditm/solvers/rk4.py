@@ -24,13 +24,71 @@ DEFAULT_MAX_DT = 0.01  # [s]
 
 
 @njit(cache=True, nogil=True)
+def _combine(y, k1, k2, k3, k4, sixth):  # pragma: no cover - compiled
+    """``y += sixth (k1 + 2 k2 + 2 k3 + k4)``; returns whether ``y`` stays finite."""
+    finite = True
+    for q in range(y.size):
+        y[q] += sixth * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
+        if not math.isfinite(y[q]):
+            finite = False
+    return finite
+
+
+@njit(cache=True, nogil=True)
+def _store(y, out, out_row):  # pragma: no cover - compiled
+    for q in range(y.size):
+        out[out_row, q] = y[q]
+
+
+@njit(cache=True, nogil=True)
 def _rk4_chunk(y, base, h, n_steps, stride, p, code, out, out_row, psi_o_limit):  # pragma: no cover
-    """Advance ``y`` in place by ``n_steps`` RK4 steps of ``h`` [s].
+    """Advance ``y`` in place by ``n_steps`` RK4 steps of ``h`` [s] (ideal laws).
 
     ``base`` rows 2i, 2i+1, 2i+2 hold the base motion at the start, middle and end of step i.
     Every ``stride`` steps the state is stored in ``out[out_row]`` (row advancing). Returns
-    ``(status, steps_done)``.
+    ``(status, steps_done)``. Calls :func:`cditm.dynamics.rhs_core`: laws without states.
     """
+    n = y.size
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    tmp = np.empty(n)
+    obs = np.empty(dyn.N_OBS)
+    half = 0.5 * h
+    sixth = h / 6.0
+    for i in range(n_steps):
+        r = 2 * i
+        dyn.rhs_core(y, base, r, p, code, k1, obs)
+        for q in range(n):
+            tmp[q] = y[q] + half * k1[q]
+        dyn.rhs_core(tmp, base, r + 1, p, code, k2, obs)
+        for q in range(n):
+            tmp[q] = y[q] + half * k2[q]
+        dyn.rhs_core(tmp, base, r + 1, p, code, k3, obs)
+        for q in range(n):
+            tmp[q] = y[q] + h * k3[q]
+        dyn.rhs_core(tmp, base, r + 2, p, code, k4, obs)
+        finite = True
+        for q in range(n):
+            y[q] += sixth * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
+            if not math.isfinite(y[q]):
+                finite = False
+        if not finite:
+            return dyn.STATUS_NONFINITE, i + 1
+        if abs(y[1]) > psi_o_limit:
+            return dyn.STATUS_PSI_O_LIMIT, i + 1
+        if (i + 1) % stride == 0:
+            for q in range(n):
+                out[out_row, q] = y[q]
+            out_row += 1
+    return dyn.STATUS_OK, n_steps
+
+
+@njit(cache=True, nogil=True)
+def _rk4_chunk_states(y, base, h, n_steps, stride, p, code, out, out_row,
+                      psi_o_limit):  # pragma: no cover - compiled
+    """:func:`_rk4_chunk` for laws with states of their own (:func:`cditm.dynamics.rhs`)."""
     n = y.size
     k1 = np.empty(n)
     k2 = np.empty(n)
@@ -52,18 +110,12 @@ def _rk4_chunk(y, base, h, n_steps, stride, p, code, out, out_row, psi_o_limit):
         for q in range(n):
             tmp[q] = y[q] + h * k3[q]
         dyn.rhs(tmp, base, r + 2, p, code, k4, obs)
-        finite = True
-        for q in range(n):
-            y[q] += sixth * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
-            if not math.isfinite(y[q]):
-                finite = False
-        if not finite:
+        if not _combine(y, k1, k2, k3, k4, sixth):
             return dyn.STATUS_NONFINITE, i + 1
         if abs(y[1]) > psi_o_limit:
             return dyn.STATUS_PSI_O_LIMIT, i + 1
         if (i + 1) % stride == 0:
-            for q in range(n):
-                out[out_row, q] = y[q]
+            _store(y, out, out_row)
             out_row += 1
     return dyn.STATUS_OK, n_steps
 
@@ -107,7 +159,8 @@ def solve_rk4(problem: Problem, dt: float | None = None) -> Trajectory:
         k0 = out0 * stride
         times = (2 * k0 + np.arange(2 * steps + 1)) * (0.5 * dt)
         base = problem.base_rows(times)
-        status, done = _rk4_chunk(
+        chunk = _rk4_chunk_states if problem.code >= dyn.LAW_WINCH_DEADBAND else _rk4_chunk
+        status, done = chunk(
             y, base, dt, steps, stride, problem.params, problem.code, states, out0 + 1,
             problem.psi_o_limit,
         )
