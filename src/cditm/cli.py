@@ -1,4 +1,4 @@
-"""Command line: ``cditm params | statics | simulate``. Only wires the library together.
+"""Command line: ``cditm params | statics | simulate | size``. Only wires the library together.
 
 Every error the program raises on purpose is printed as one line, ``cditm: error: ...``, with
 exit code 2; a simulation that stops early exits with 3 after writing what it computed.
@@ -61,6 +61,32 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", action="append", default=[], metavar="FILE",
                    help="write the time series (.nc or .csv; repeatable)")
     p.add_argument("--plot", metavar="FILE.png", help="figure of swing and tensions")
+
+    p = sub.add_parser("size", help="smallest F1s, delta1 keeping the swing in limits; winch duty")
+    _add_config_options(p)
+    p.add_argument("--law", default="winch",
+                   choices=[n for n in law_names() if n.startswith("winch")],
+                   help="winch law (default winch = winch-deadband)")
+    p.add_argument("--roll-max", type=float, default=8.0, metavar="DEG",
+                   help="largest roll amplitude [deg] (default 8; 0: no roll scenarios)")
+    p.add_argument("--roll-step", type=float, default=2.0, metavar="DEG",
+                   help="roll amplitude step [deg] (default 2)")
+    p.add_argument("--pitch-max", type=float, default=0.0, metavar="DEG",
+                   help="largest pitch amplitude [deg] (default 0: none)")
+    p.add_argument("--pitch-step", type=float, default=2.0, metavar="DEG",
+                   help="pitch amplitude step [deg] (default 2)")
+    p.add_argument("--period", type=float, metavar="S", help="motion period [s] (config's)")
+    p.add_argument("--psi-i-max", type=float, default=8.0, metavar="DEG",
+                   help="allowed crane-frame |psi_i| [deg] (default 8)")
+    p.add_argument("--psi-o-max", type=float, default=3.0, metavar="DEG",
+                   help="allowed crane-frame |psi_o| [deg] (default 3)")
+    p.add_argument("--f1s-min", type=float, default=5.0, metavar="N", help="(default 5)")
+    p.add_argument("--f1s-max", type=float, default=60.0, metavar="N", help="(default 60)")
+    p.add_argument("--delta-min", type=float, default=4.0, metavar="N", help="(default 4)")
+    p.add_argument("--delta-max", type=float, default=24.0, metavar="N", help="(default 24)")
+    p.add_argument("--delta-step", type=float, default=4.0, metavar="N", help="(default 4)")
+    p.add_argument("--periods", type=float, default=3.0, metavar="N",
+                   help="evaluated periods per run, after a first settling one (default 3)")
     return parser
 
 
@@ -144,6 +170,17 @@ def _format_summary(s: dict[str, Any], t_end: float) -> str:
     lines.append(f"{'tension [N]':<16}{'min':>10}{'max':>10}")
     for name, m in s["tension_N"].items():
         lines.append(f"{name:<16}{fmt(m['min'])}{fmt(m['max'])}")
+    if "winch" in s:
+        lines.append(f"{'winch':<8}{'band [N]':>16}{'outside [s]':>12}{'worst [N]':>10}"
+                     f"{'|tau| [N m]':>12}{'|w| [rad/s]':>12}{'|P| [W]':>9}{'slack':>6}")
+        for name, b in s["winch"]["band"].items():
+            u = s["winch"]["duty"][name]
+            n_slack = sum(1 for ev in s["winch"]["slack_events"] if ev["tagline"] == name)
+            band = f"{b['band_N'][0]:.2f}-{b['band_N'][1]:.2f}"
+            lines.append(f"{name:<8}{band:>16}{b['time_outside_s']:>12.3f}"
+                         f"{b['worst_excursion_N']:>10.3f}{u['torque_Nm']['peak']:>12.3f}"
+                         f"{u['speed_rad_s']['peak']:>12.3f}{u['power_W']['peak']:>9.3f}"
+                         f"{n_slack:>6d}")
     for w in s["warnings"]:
         lines.append(f"warning: {w}")
     sol = s["solver"]
@@ -192,7 +229,31 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-COMMANDS = {"params": cmd_params, "statics": cmd_statics, "simulate": cmd_simulate}
+def cmd_size(args: argparse.Namespace) -> int:
+    from cditm.sizing import SizingSpec, format_report, size
+
+    config = load_config(args)
+    spec = SizingSpec(
+        roll_max=args.roll_max, roll_step=args.roll_step, pitch_max=args.pitch_max,
+        pitch_step=args.pitch_step, period=args.period, psi_i_max=args.psi_i_max,
+        psi_o_max=args.psi_o_max, f1s_min=args.f1s_min, f1s_max=args.f1s_max,
+        delta_min=args.delta_min, delta_max=args.delta_max, delta_step=args.delta_step,
+        periods=args.periods, law=args.law,
+    )
+    rep = size(config, spec)
+    if args.json:
+        from cditm.results import _json_ready
+
+        _print_json(_json_ready(rep))
+    else:
+        print(format_report(rep))
+    if not rep["feasible"]:
+        print(f"cditm: warning: {rep['message']}", file=sys.stderr)
+    return 0
+
+
+COMMANDS = {"params": cmd_params, "statics": cmd_statics, "simulate": cmd_simulate,
+            "size": cmd_size}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
