@@ -16,6 +16,7 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0+unknown"
 
+from cditm import _jit_cache  # noqa: F401 - first: drops stale numba caches (see its doc)
 from cditm.config import PARAMS, Config, load_toml
 from cditm.errors import CditmError, ConfigError, SimulationError, StaticsError
 from cditm.excitation import Excitation, FixedBase, RegularMotion, ShipMotion

@@ -1,0 +1,39 @@
+"""The numba cache guard drops cached kernels when any compiled module changes."""
+
+from __future__ import annotations
+
+from cditm._jit_cache import STAMP, ensure_consistent_cache
+
+MODULES = ("a.py", "sub/b.py")
+
+
+def _tree(tmp_path):
+    (tmp_path / "sub" / "__pycache__").mkdir(parents=True)
+    (tmp_path / "__pycache__").mkdir()
+    (tmp_path / "a.py").write_text("x = 1\n")
+    (tmp_path / "sub" / "b.py").write_text("y = 2\n")
+    cached = [tmp_path / "__pycache__" / "a.f-1.py311.nbi",
+              tmp_path / "sub" / "__pycache__" / "b.g-3.py311.1.nbc"]
+    for f in cached:
+        f.write_bytes(b"cache")
+    return cached
+
+
+def test_cache_is_kept_while_sources_are_unchanged(tmp_path):
+    cached = _tree(tmp_path)
+    assert ensure_consistent_cache(tmp_path, MODULES)  # no stamp yet: start clean
+    for f in cached:
+        f.write_bytes(b"cache")
+    assert not ensure_consistent_cache(tmp_path, MODULES)
+    assert all(f.exists() for f in cached)
+    assert (tmp_path / "__pycache__" / STAMP).is_file()
+
+
+def test_an_edit_of_one_module_drops_every_cached_kernel(tmp_path):
+    cached = _tree(tmp_path)
+    ensure_consistent_cache(tmp_path, MODULES)
+    for f in cached:
+        f.write_bytes(b"cache")
+    (tmp_path / "sub" / "b.py").write_text("y = 3\n")
+    assert ensure_consistent_cache(tmp_path, MODULES)
+    assert not any(f.exists() for f in cached)
