@@ -32,11 +32,12 @@ from typing import Any
 
 import numpy as np
 
+from cditm import metrics
 from cditm.config import SPECS, Config, unknown_name_message
 from cditm.errors import CditmError, ConfigError
 from cditm.excitation import Excitation
 from cditm.laws import law_names
-from cditm.results import SWING, TENSIONS
+from cditm.results import SWING, TENSIONS, VARIABLES
 from cditm.simulate import simulate
 
 BACKENDS = ("threads", "processes", "dask")
@@ -104,13 +105,51 @@ class _Outcome:
     t: np.ndarray | None
 
 
-def _metric_row(summary: dict[str, Any]) -> dict[str, float]:
+# summary entries that are not per-case metrics (or are taken by name above)
+_SUMMARY_SKIP = frozenset({"status", "message", "law", "excitation", "window_s",
+                           "samples_in_window", "warnings", "solver", "statics_N",
+                           "tension_N", *SWING})
+
+
+def _numeric_leaves(prefix: str, value: Any, row: dict[str, float]) -> None:
+    """Flatten the numeric leaves of a summary entry into ``prefix_key`` metrics."""
+    if isinstance(value, bool):
+        return
+    if isinstance(value, (int, float, np.integer, np.floating)) or value is None:
+        row[prefix] = value
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            if key != "unit":
+                _numeric_leaves(f"{prefix}_{key}", item, row)
+
+
+def _metric_row(summary: dict[str, Any], result: Any = None) -> dict[str, float]:
+    """Per-case metrics: swing and tension extremes, then whatever else a law reports.
+
+    Besides the fixed swing and tension metrics, every numeric entry a law adds to the
+    summary (e.g. ``winch: {"power_W": {"max": ...}}`` -> ``winch_power_W_max``) and the
+    max/min/range/rms of every extra series it adds to the result are kept, so a sweep picks
+    up new laws' figures without knowing them.
+    """
     row: dict[str, float] = {}
     for name in SWING:
         for key in ("max", "min", "range", "rms"):
             row[f"{name}_{key}"] = summary[name][key]
     for name, ext in summary["tension_N"].items():
         row[f"{name}_min"], row[f"{name}_max"] = ext["min"], ext["max"]
+    for key, value in summary.items():
+        if key not in _SUMMARY_SKIP:
+            _numeric_leaves(key, value, row)
+    if result is not None:
+        mask = metrics.window_mask(result.t, *result.window)
+        for name, values in result.data.items():
+            if name in VARIABLES or f"{name}_max" in row:
+                continue
+            for key, value in metrics.signal_metrics(np.asarray(values)[mask]).items():
+                row[f"{name}_{key}"] = value
+        demand = result.tension_demand
+        row["tension_demand_min"] = (float(demand[mask].min()) if result.statics is not None
+                                     and demand.size and mask.any() else None)
     row["wall_time_s"] = summary["solver"]["wall_time_s"]
     return {k: (math.nan if v is None else float(v)) for k, v in row.items()}
 
@@ -128,8 +167,9 @@ def run_case(index: int, case: Case, options: dict[str, Any],
         kind = "" if isinstance(exc, CditmError) else f"{type(exc).__name__}: "
         return _Outcome(index, STATUS_ERROR, f"{where}: {kind}{exc}", {}, None, None)
     series = dict(result.data) if keep_series else None
-    return _Outcome(index, result.status, result.message, _metric_row(result.summary()),
-                    series, result.t if keep_series else None)
+    return _Outcome(index, result.status, result.message,
+                    _metric_row(result.summary(), result), series,
+                    result.t if keep_series else None)
 
 
 def _coerce(cases: Iterable[Case | Config]) -> list[Case]:
@@ -292,7 +332,9 @@ def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[st
 
     n = len(items)
     done = [o for o in outcomes if o is not None]
-    metric_names = list(next((o.metrics for o in done if o.metrics), {}))
+    # the union over cases, in first-seen order: a law's extra metrics appear even when the
+    # first case ran another law
+    metric_names = list(dict.fromkeys(k for o in done for k in o.metrics))
     data: dict[str, Any] = {}
     for name in metric_names:
         values = np.full(n, np.nan)
@@ -338,6 +380,8 @@ def _metric_unit(name: str) -> str:
         return "deg"
     if name == "wall_time_s":
         return "s"
+    if name == "tension_demand_min":
+        return "N"
     if name.startswith(TENSIONS) or name.startswith("hoist"):
         return "N"
     return ""
