@@ -1,0 +1,386 @@
+"""The ``cditm paper`` report: figures, Markdown and a standalone HTML page.
+
+Every number and verdict in the text comes from the :class:`~cditm.studies.paper.PaperRun`
+of this run; nothing is written by hand except the paper's quotes and the stated rules.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import re
+import time
+from pathlib import Path
+from typing import Any
+
+from cditm.config import SPECS
+from cditm.results import package_version
+from cditm.studies import paper as P
+from cditm.studies.verdict import TAU_MIN, TOL_ABS, TOL_REL
+
+NOT_AVAILABLE = "not available in this build"
+
+
+def _f(v: float, nd: int = 3) -> str:
+    return f"{v:.{nd}f}"
+
+
+def _pct(v: float) -> str:
+    return f"{100 * v:.1f} %"
+
+
+def _unit(name: str) -> str:
+    return SPECS[name].unit if name in SPECS else ""
+
+
+def _values_text(s: P.Study) -> str:
+    u = _unit(s.param)
+    return (f"`{s.param}` = {s.values[0]:g}-{s.values[-1]:g} {u} "
+            f"({len(s.values)} values, step {s.values[1] - s.values[0]:g} {u})")
+
+
+def _fixed_text(s: P.Study) -> str:
+    if not s.fixed:
+        return "Table 1"
+    return ", ".join(f"`{k}` = {v:g} {_unit(k)}".rstrip() for k, v in s.fixed.items())
+
+
+def study_table(r: P.StudyResult) -> list[str]:
+    """The per-value metrics of a study as a Markdown table."""
+    cols = [f"{sw}_{m}" for sw in r.study.swings for m in ("max", "range")]
+    cols += [f"{sw}_inertial_{m}" for sw in r.study.swings[:1] for m in ("max", "range")]
+    lines = [f"| {r.study.param} | " + " | ".join(f"{c} [deg]" for c in cols) + " |",
+             "|" + "---|" * (len(cols) + 1)]
+    for i, x in enumerate(r.x):
+        lines.append(f"| {x:g} | " + " | ".join(_f(r.metrics[c][i]) for c in cols) + " |")
+    return lines
+
+
+def _study_section(r: P.StudyResult, fig: str) -> list[str]:
+    s = r.study
+    out = [f"### {s.figure}: {s.title} (Section {s.section})", "",
+           f"- Swept: {_values_text(s)}; fixed: {_fixed_text(s)}."]
+    if s.note:
+        out.append(f"- Note: {s.note}.")
+    out += [f"- Paper: \"{s.claim}\"",
+            "- This model (crane-frame swing, damping law, window 6-30 s):"]
+    for c in r.checks:
+        out.append(f"  - {c.label}: expected {c.expected}, computed **{c.observed}** "
+                   f"(net change {c.net_change:+.3f} deg"
+                   + (f", minimum at {c.at_min:g}" if c.expected == "interior minimum" else "")
+                   + f") -> {'pass' if c.passed else 'fail'}")
+    inertial = ", ".join(f"{k} {v}" for k, v in r.inertial_trends.items())
+    out.append(f"- Inertial swing (against the true vertical), for comparison: {inertial}.")
+    n_pass = sum(c.passed for c in r.checks)
+    out.append(f"- Verdict: **{r.verdict}** ({n_pass} of {len(r.checks)} checks pass).")
+    if r.verdict != "reproduced" and s.reason:
+        out.append(f"- Likely reason (a hypothesis, not computed): {s.reason}.")
+    if int(r.status.max(initial=0)) != 0 or int(r.status.min(initial=0)) != 0:
+        out.append(f"- Warning: {int((r.status != 0).sum())} case(s) did not finish.")
+    out += ["", f"![{s.figure}]({fig})", "", *study_table(r), ""]
+    return out
+
+
+def render_markdown(run: P.PaperRun, figures: dict[str, str], timing: dict[str, float]) -> str:
+    """The report as Markdown (``figures`` maps a key to a figure file name)."""
+    lines = [
+        "# cditm: the paper's dynamic analysis, reproduced", "",
+        f"cditm {package_version()}. Paper: \"Modeling and Analysis of Offshore Crane Retrofitted "
+        "With Cable-Driven Inverted Tetrahedron Mechanism\" (IEEE Access), Sections IV and V. "
+        f"Every run starts from the Table 1 defaults, lasts {P.T_END:g} s (as the paper's "
+        "figures) and is evaluated after the first excitation period (6-30 s). With CDITM the "
+        "tension law is eq. 24 in its ideal damping form (`damping`, c_damp = 2000 N s/m); "
+        "without CDITM, no taglines (`none`). Swing angles are the crane-frame angles of eq. 1 "
+        "(what the paper plots and a jib encoder measures); the inertial swing is shown "
+        "for comparison.", "",
+        "Verdict rule: each study is split into checks (the trend of the maximum value and "
+        "of the variation range of a swing over the sweep, as the paper describes it). A "
+        f"trend is *increasing* if the net change exceeds the tolerance (max({TOL_ABS:g} deg, "
+        f"{100 * TOL_REL:g} % of the largest magnitude)) and Kendall's tau >= {TAU_MIN:g}, "
+        "*decreasing* likewise, *flat* if the whole spread is within the tolerance, *interior "
+        "minimum* if both ends lie above an interior minimum by more than the tolerance; "
+        "'overall' trends use the sign of the net change only. **reproduced**: every check "
+        "passes; **partly**: some do; **not reproduced**: none do.", "",
+        "## Verdicts", "",
+        "| Claim | Figure | Computed | Verdict |", "|---|---|---|---|",
+    ]
+    for r in run.studies:
+        computed = "; ".join(f"{c.label} {c.observed}" for c in r.checks)
+        lines.append(f"| {r.study.title} | {r.study.figure} | {computed} | {r.verdict} |")
+    red = run.reduction
+    worst = min(min(row["positive"], row["negative"]) for row in red["rows"])
+    lines.append(f"| Peak swing reduced by more than 76 % | Figs. 21-22 | smallest reduction "
+                 f"{_pct(worst)} | {red['verdict']} |")
+    per = run.period
+    grow = ", ".join(f"{row['roll']:g} deg: {_pct(row['growth_crossing'])}" for row in per["rows"])
+    lines.append(f"| Swing period grows with CDITM | Figs. 21-22 | growth (crossings) {grow} | "
+                 f"{per['verdict']} |")
+    ten = run.tension
+    t_lo = min(row["T2_min"] for row in ten["rows"])
+    t_hi = max(row["T2_max"] for row in ten["rows"])
+    lines.append(f"| Tension II within 7.94-13.94 N | Figs. 19-20 | {_f(t_lo)}-{_f(t_hi)} N | "
+                 f"{ten['verdict']} |")
+    sea = run.sea
+    lines.append("| Sea states 4 and 6: less fluctuation with CDITM | Figs. 23-24 | "
+                 + (f"range reduction {', '.join(_pct(r['reduction_range']) for r in sea['rows'])}"
+                    f" | {sea['verdict']} |" if sea["available"] else
+                    f"{NOT_AVAILABLE} | - |"))
+    lines += ["", "## Section IV: dynamic analysis", ""]
+    for r in run.studies:
+        lines += _study_section(r, figures[r.study.key])
+    lines += _section_v(run, figures)
+    lines += [
+        "## Run", "",
+        f"- Cases simulated: {run.stats['cases']}",
+        f"- Simulated time: {run.stats['simulated_s']:g} s",
+        f"- Wall time: simulation {timing['simulation_s']:.2f} s, figures "
+        f"{timing['figures_s']:.2f} s, total {timing['total_s']:.2f} s "
+        f"({timing['workers']} worker threads)", "",
+    ]
+    return "\n".join(lines)
+
+
+def _section_v(run: P.PaperRun, figures: dict[str, str]) -> list[str]:
+    sv = P.SECTION_V
+    out = ["## Section V: with vs without CDITM", "",
+           f"### Peak swing reduction ({sv['reduction']['figure']})", "",
+           f"- Paper: \"{sv['reduction']['claim']}\"",
+           "- This model (crane-frame psi_i; reduction = 1 - with/without):", "",
+           "| roll [deg] | without max | without min | with max | with min | reduction of "
+           "max | reduction of min | range | RMS | inertial range |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    for row in run.reduction["rows"]:
+        comp = run.regular[row["roll"]]
+        wo, wi = comp.metrics["none"], comp.metrics["damping"]
+        out.append(f"| {row['roll']:g} | {_f(wo['psi_i_max'])} | {_f(wo['psi_i_min'])} | "
+                   f"{_f(wi['psi_i_max'])} | {_f(wi['psi_i_min'])} | {_pct(row['positive'])} | "
+                   f"{_pct(row['negative'])} | {_pct(row['psi_i_range'])} | "
+                   f"{_pct(row['psi_i_rms'])} | {_pct(row['psi_i_inertial_range'])} |")
+    out += ["", f"- Verdict: **{run.reduction['verdict']}** (rule: every reduction of the peak "
+                f"positive and negative swing at 4 and 8 deg above "
+                f"{_pct(run.reduction['threshold'])}).", ""]
+    if run.reduction["verdict"] != "reproduced":
+        out.append("- Likely reason: the taglines tie the payload to the crane, so the "
+                   "crane-frame swing follows the ship roll about as much as the free pendulum; "
+                   "a negative inertial-range reduction means the payload moves more against "
+                   "the true vertical with CDITM.")
+    out += _search_section(run.search)
+    for roll in run.regular:
+        out += ["", f"![with vs without CDITM, roll {roll:g} deg]({figures[f'regular_{roll:g}']})"]
+    out += ["", f"### Swing period ({sv['period']['figure']})", "",
+            f"- Paper: \"{sv['period']['claim']}\"",
+            "- This model (psi_i over 6-30 s; upward mean crossings and spectrum peak):", "",
+            "| roll [deg] | without, crossings [s] | with, crossings [s] | growth | without, "
+            "spectrum [s] | with, spectrum [s] | growth |", "|---|---|---|---|---|---|---|"]
+    for row in run.period["rows"]:
+        out.append(f"| {row['roll']:g} | {_f(row['without_crossing'])} | "
+                   f"{_f(row['with_crossing'])} | {_pct(row['growth_crossing'])} | "
+                   f"{_f(row['without_spectrum'])} | {_f(row['with_spectrum'])} | "
+                   f"{_pct(row['growth_spectrum'])} |")
+    out += ["", f"- Verdict: **{run.period['verdict']}** (rule: the period grows by more than "
+                f"{_pct(run.period['min_growth'])} by each measure at each roll)."]
+    if run.period["verdict"] != "reproduced":
+        out.append("- Likely reason: under regular roll both swings are forced at the ship's "
+                   "6 s period; the ideal law adds damping, not a softer restoring force.")
+    ten = run.tension
+    lo, hi = ten["band"]
+    out += ["", f"### Tension of tagline II ({sv['tension']['figure']})", "",
+            f"- Paper: \"{sv['tension']['claim']}\"",
+            f"- Eq. 24 band of II from this model's statics: {_f(ten['model_band'][0])}-"
+            f"{_f(ten['model_band'][1])} N.", "",
+            "| roll [deg] | T2 min [N] | T2 max [N] | inside the paper's band |",
+            "|---|---|---|---|"]
+    for row in ten["rows"]:
+        out.append(f"| {row['roll']:g} | {_f(row['T2_min'])} | {_f(row['T2_max'])} | "
+                   f"{'yes' if row['inside'] else 'no'} |")
+    out += ["", f"- Verdict: **{ten['verdict']}** (rule: T2 within {lo:g}-{hi:g} N, "
+                f"+- {ten['tol']:g} N for the paper's rounding). The ideal law keeps the "
+                "tension inside the band by construction; the paper's experimental overshoot "
+                "needs the winch dynamics (eqs. 22-23).", ""]
+    out += _sea_section(run.sea, figures)
+    return out
+
+
+def _search_section(search: dict[str, Any]) -> list[str]:
+    rng = search["ranges"]
+    out = ["", "What would reproduce it: a search of the damping law's pre-tension, band and "
+           f"gain ({search['n_cases']} cases): F1s in {', '.join(f'{v:g}' for v in rng['F1s'])} "
+           f"N; delta1 = {', '.join(f'{v:g}' for v in rng['delta_fraction'])} x F1s (so the law "
+           "never demands a push, F_is - delta_i >= 0, checked on the demanded tension); "
+           f"c_damp in {', '.join(f'{v:g}' for v in rng['c_damp'])} N s/m; F2s, F3s, "
+           "delta2, delta3 from the statics. Score: the smallest of the four peak reductions "
+           "(positive and negative, 4 and 8 deg roll)."]
+    best, gentle = search["best"], search["gentlest"]
+    if best is None:
+        out.append("- No admissible setting in this range.")
+        return out
+    out.append(f"- Best: F1s = {best['F1s']:g} N, delta1 = {best['delta1']:g} N, c_damp = "
+               f"{best['c_damp']:g} N s/m: smallest reduction {_pct(best['worst'])} (band of "
+               f"tagline I {best['F1s'] - best['delta1']:g}-{best['F1s'] + best['delta1']:g} N).")
+    if gentle is not None:
+        out.append(f"- Gentlest setting above {_pct(search['threshold'])}: F1s = "
+                   f"{gentle['F1s']:g} N, delta1 = {gentle['delta1']:g} N, c_damp = "
+                   f"{gentle['c_damp']:g} N s/m: smallest reduction {_pct(gentle['worst'])} "
+                   f"(tension of I up to {gentle['F1s'] + gentle['delta1']:g} N, against "
+                   "Table 1's 51 N).")
+    else:
+        out.append(f"- The {_pct(search['threshold'])} reduction cannot be reached within this "
+                   "range.")
+    return out
+
+
+def _sea_section(sea: dict[str, Any], figures: dict[str, str]) -> list[str]:
+    sv = P.SECTION_V["sea"]
+    out = [f"### Sea states 4 and 6 ({sv['figure']})", "", f"- Paper: \"{sv['claim']}\"; "
+           f"\"{sv['claim2']}\""]
+    if not sea["available"]:
+        out += [f"- Irregular sea states: {NOT_AVAILABLE} (the `cditm.sea` package is not "
+                "installed).", ""]
+        return out
+    out += [f"- This model (seed {sea['seed']}, {sea['t_end']:g} s, crane-frame psi_i):", "",
+            "| sea state | range without [deg] | range with [deg] | reduction of range | "
+            "reduction of RMS |", "|---|---|---|---|---|"]
+    for row in sea["rows"]:
+        out.append(f"| {row['state']} | {_f(row['without_range'])} | {_f(row['with_range'])} | "
+                   f"{_pct(row['reduction_range'])} | {_pct(row['reduction_rms'])} |")
+    out += ["", f"- Verdict: **{sea['verdict']}** (rule: range and RMS smaller with CDITM at "
+                "each state, and a smaller reduction at the higher state).", ""]
+    for s in sea["comparisons"]:
+        out += [f"![sea state {s}]({figures[f'sea_{s}']})", ""]
+    return out
+
+
+def write_figures(run: P.PaperRun, out_dir: Path) -> dict[str, str]:
+    """One figure per study and per Section V comparison; returns the file names."""
+    from cditm import plotting_studies as ps
+
+    names: dict[str, str] = {}
+    for r in run.studies:
+        s = r.study
+        name = f"{s.key}_{s.param}.png"
+        ps.plot_sweep(r.x, [("damping law", r.metrics)], out_dir / name,
+                      f"{s.param} [{_unit(s.param)}]", s.swings,
+                      f"{s.figure} (paper): {s.title}; verdict: {r.verdict}", inertial=True)
+        names[s.key] = name
+    band = P.SECTION_V["tension"]["band"]
+    for roll, comp in run.regular.items():
+        name = f"with_vs_without_roll{roll:g}.png"
+        ps.plot_comparison(comp.t, {"without CDITM": comp.series["none"],
+                                    "with CDITM": comp.series["damping"]}, out_dir / name,
+                           comp.window, f"With vs without CDITM, roll {roll:g} deg "
+                           "(paper Figs. 19-22)", band)
+        names[f"regular_{roll:g}"] = name
+    if run.sea.get("available"):
+        for s, comp in run.sea["comparisons"].items():
+            name = f"with_vs_without_sea{s}.png"
+            ps.plot_comparison(comp.t, {"without CDITM": comp.series["none"],
+                                        "with CDITM": comp.series["damping"]}, out_dir / name,
+                               comp.window, f"With vs without CDITM, sea state {s}")
+            names[f"sea_{s}"] = name
+    return names
+
+
+# ---------------------------------------------------------------------------------------
+# Markdown -> standalone HTML (the small subset the report uses)
+
+_CSS = ("body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.45;"
+        "padding:0 1em}table{border-collapse:collapse;font-size:0.85em;margin:0.5em 0}"
+        "td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}"
+        "td:first-child,th:first-child{text-align:left}img{max-width:100%}"
+        "code{background:#f3f3f3;padding:0 2px}")
+
+
+def _inline(text: str) -> str:
+    text = html.escape(text, quote=False)
+    text = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", text)
+    text = re.sub(r"`(.+?)`", r"<code>\1</code>", text)
+    return re.sub(r"(?<![\w*])\*(\S.*?\S|\S)\*(?![\w*])", r"<em>\1</em>", text)
+
+
+def markdown_to_html(md: str, folder: Path, title: str) -> str:
+    """Standalone HTML of the report's Markdown, figures embedded as base64 PNG."""
+    body: list[str] = []
+    table: list[list[str]] = []
+    items: list[tuple[int, str]] = []
+    para: list[str] = []
+
+    def flush() -> None:
+        nonlocal table, items, para
+        if table:
+            head, *rows = [r for r in table if not re.fullmatch(r"\|?(-+\|)+", "".join(r))]
+            body.append("<table><tr>" + "".join(f"<th>{_inline(c)}</th>" for c in head)
+                        + "</tr>" + "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>"
+                                                             for c in r) + "</tr>" for r in rows)
+                        + "</table>")
+        if items:
+            out, depth = [], 0
+            for level, text in items:
+                while depth < level + 1:
+                    out.append("<ul>")
+                    depth += 1
+                while depth > level + 1:
+                    out.append("</ul>")
+                    depth -= 1
+                out.append(f"<li>{_inline(text)}</li>")
+            out += ["</ul>"] * depth
+            body.append("".join(out))
+        if para:
+            body.append(f"<p>{_inline(' '.join(para))}</p>")
+        table, items, para = [], [], []
+
+    for line in md.splitlines():
+        stripped = line.strip()
+        m_img = re.fullmatch(r"!\[(.*?)\]\((.+?)\)", stripped)
+        if not stripped:
+            flush()
+        elif stripped.startswith("#"):
+            flush()
+            level = len(stripped) - len(stripped.lstrip("#"))
+            body.append(f"<h{level}>{_inline(stripped[level:].strip())}</h{level}>")
+        elif m_img:
+            flush()
+            data = base64.b64encode((folder / m_img.group(2)).read_bytes()).decode("ascii")
+            body.append(f'<p><img alt="{html.escape(m_img.group(1))}" '
+                        f'src="data:image/png;base64,{data}"></p>')
+        elif stripped.startswith("|"):
+            if items or para:
+                flush()
+            table.append([c.strip() for c in stripped.strip("|").split("|")])
+        elif re.match(r"\s*- ", line):
+            if table or para:
+                flush()
+            level = (len(line) - len(line.lstrip())) // 2
+            items.append((level, stripped[2:]))
+        else:
+            para.append(stripped)
+    flush()
+    return (f"<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>{html.escape(title)}"
+            f"</title><style>{_CSS}</style></head><body>\n" + "\n".join(body)
+            + "\n</body></html>\n")
+
+
+def write_paper_report(out_dir: str | Path, workers: int | None = None,
+                       progress: bool | None = None,
+                       sea_factory: Any = None) -> tuple[P.PaperRun, dict[str, Any]]:
+    """Run the paper's studies and write figures, ``report.md`` and ``report.html``."""
+    import os
+
+    from cditm.output import write_text
+
+    started = time.perf_counter()
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    run = P.run_paper(workers=workers, progress=progress, sea_factory=sea_factory)
+    t_sim = time.perf_counter() - started
+    figures = write_figures(run, out_dir)
+    t_fig = time.perf_counter() - started - t_sim
+    timing = {"simulation_s": t_sim, "figures_s": t_fig,
+              "total_s": time.perf_counter() - started,
+              "workers": workers or os.cpu_count() or 1}
+    md = render_markdown(run, figures, timing)
+    write_text(out_dir / "report.md", md)
+    write_text(out_dir / "report.html",
+               markdown_to_html(md, out_dir, "cditm: the paper's analysis reproduced"))
+    info = {"out_dir": str(out_dir), "figures": sorted(figures.values()), **timing,
+            "report": [str(out_dir / "report.md"), str(out_dir / "report.html")]}
+    return run, info
