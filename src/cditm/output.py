@@ -100,3 +100,17 @@ def write_dataset(ds: Any, path: str | Path) -> None:
         write_netcdf(ds, path)
     else:
         write_csv(ds, path)
+
+
+def write_table_csv(path: str | Path, header: list[str], rows: list[list[Any]],
+                    comments: dict[str, Any] | None = None) -> None:
+    """Write a table (one row per case) to CSV atomically, ``#`` comment lines first."""
+    import csv
+
+    with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
+        for key, value in (comments or {}).items():
+            fh.write(f"# {key}: {value}\n")
+        writer = csv.writer(fh)
+        writer.writerow(header)
+        for row in rows:
+            writer.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in row])

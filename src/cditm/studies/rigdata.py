@@ -1,0 +1,109 @@
+"""Rig measurement files: reading them, and making the synthetic example.
+
+A measurement CSV has optional ``#`` comment lines, then a header row naming the columns:
+``t`` [s] and ``psi_i`` [deg] are required; ``psi_o`` [deg] and ``T1, T2, T3`` [N] are
+optional. Times must increase strictly.
+
+:func:`synthetic_measurement` makes a stand-in for a rig record from the package itself: a
+simulation delayed by ``delay`` seconds with Gaussian noise from a seeded
+``numpy.random.Generator``. It is labelled SYNTHETIC in the file name and the header.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cditm.config import Config
+from cditm.errors import ConfigError
+
+REQUIRED = ("t", "psi_i")
+OPTIONAL = ("psi_o", "T1", "T2", "T3")
+
+SYNTHETIC_DEFAULTS = {"roll": 8.0, "delay": 0.25, "noise_deg": 0.3, "noise_N": 0.2,
+                      "seed": 20240601, "t_end": 30.0, "sample_dt": 0.02, "law": "damping"}
+
+
+def read_measured_csv(path: str | Path) -> dict[str, np.ndarray]:
+    """Columns of a measurement CSV (see the module docstring); one-line errors."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(f"cannot read measurement file {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"measurement file {path} is not UTF-8 text") from None
+    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        raise ConfigError(f"measurement file {path} has no header row")
+    reader = csv.reader(lines)
+    header = [h.strip() for h in next(reader)]
+    for name in REQUIRED:
+        if name not in header:
+            raise ConfigError(f"measurement file {path}: no column {name!r} "
+                              f"(columns: {', '.join(header)})")
+    rows = list(reader)
+    try:
+        data = np.array([[float(v) for v in row] for row in rows], dtype=float)
+    except ValueError as exc:
+        raise ConfigError(f"measurement file {path}: a value is not a number ({exc})") from None
+    if data.ndim != 2 or data.shape[0] < 4 or data.shape[1] != len(header):
+        raise ConfigError(f"measurement file {path}: needs >= 4 rows of {len(header)} values")
+    cols = {h: data[:, k] for k, h in enumerate(header) if h in REQUIRED + OPTIONAL}
+    if not np.all(np.isfinite(data[:, [header.index(h) for h in cols]])):
+        raise ConfigError(f"measurement file {path}: non-finite values")
+    if np.any(np.diff(cols["t"]) <= 0):
+        raise ConfigError(f"measurement file {path}: times t must increase strictly")
+    return cols
+
+
+def synthetic_measurement(roll: float = SYNTHETIC_DEFAULTS["roll"],
+                          delay: float = SYNTHETIC_DEFAULTS["delay"],
+                          noise_deg: float = SYNTHETIC_DEFAULTS["noise_deg"],
+                          noise_N: float = SYNTHETIC_DEFAULTS["noise_N"],
+                          seed: int = SYNTHETIC_DEFAULTS["seed"],
+                          t_end: float = SYNTHETIC_DEFAULTS["t_end"],
+                          sample_dt: float = SYNTHETIC_DEFAULTS["sample_dt"],
+                          law: str = SYNTHETIC_DEFAULTS["law"]) -> dict[str, np.ndarray]:
+    """A simulated "measurement": Table 1 at ``roll`` deg, delayed, with noise (seeded)."""
+    from cditm.simulate import simulate
+
+    config = Config(theta1y_amp=roll)
+    result = simulate(config, law=law, t_end=t_end + delay, sample_dt=0.01)
+    rng = np.random.default_rng(seed)
+    t = np.round(np.arange(0.0, t_end + 1e-9, sample_dt), 10)
+    out = {"t": t}
+    for name in ("psi_i", "psi_o", "T1", "T2", "T3"):
+        clean = np.interp(t - delay, result.t, result[name])  # holds the first value before 0
+        sigma = noise_deg if name.startswith("psi") else noise_N
+        out[name] = clean + rng.normal(0.0, sigma, t.size)
+    return out
+
+
+def write_synthetic_csv(path: str | Path, **kwargs: Any) -> Path:
+    """Write :func:`synthetic_measurement` to ``path`` (atomic), labelled SYNTHETIC."""
+    from cditm.output import atomic_path
+    from cditm.results import package_version
+
+    params = {**SYNTHETIC_DEFAULTS, **kwargs}
+    data = synthetic_measurement(**params)
+    path = Path(path)
+    header = [
+        "# SYNTHETIC rig record - NOT a measurement. Made by cditm "
+        f"{package_version()} (cditm.studies.rigdata.write_synthetic_csv) from its own "
+        "simulation:",
+        f"# Table 1 with theta1y_amp={params['roll']:g} deg, law {params['law']}, delayed by "
+        f"{params['delay']:g} s, Gaussian noise sd {params['noise_deg']:g} deg (swing) and "
+        f"{params['noise_N']:g} N (tension), numpy default_rng seed {params['seed']}.",
+        "# Regenerate: python examples/make_synthetic_rig.py",
+        "# units: t [s], psi_i [deg], psi_o [deg], T1 [N], T2 [N], T3 [N]",
+    ]
+    names = ["t", "psi_i", "psi_o", "T1", "T2", "T3"]
+    with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
+        fh.write("\n".join(header) + "\n" + ",".join(names) + "\n")
+        np.savetxt(fh, np.column_stack([data[n] for n in names]), delimiter=",",
+                   fmt=["%.2f"] + ["%.4f"] * 5)
+    return path

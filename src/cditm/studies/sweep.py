@@ -1,0 +1,136 @@
+"""Parameter sweeps: ``NAME=v1,v2,...`` specifications, the batch, and its metrics table.
+
+:func:`parse_sweep` turns ``["F1s=25:54:5", "delta1=11,24"]`` into ``{name: values}``
+(lists or inclusive ``start:stop:step`` ranges); :func:`run_sweep` runs the grid (times the
+laws) and returns the per-case metrics ``xarray.Dataset`` of
+:func:`cditm.batch.simulate_many`. Any numeric figure a law adds (e.g. winch power) is a
+metric too. :func:`metrics_table` gives the rows of the CSV.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from cditm.batch import grid, simulate_many
+from cditm.config import SPECS, Config, unknown_name_message
+from cditm.errors import ConfigError
+from cditm.excitation import Excitation
+
+MAX_VALUES = 10_000
+
+
+def _number(name: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise ConfigError(f"sweep {name}: {text.strip()!r} is not a number") from None
+    if not math.isfinite(value):
+        raise ConfigError(f"sweep {name}: {text.strip()!r} is not a finite number")
+    return value
+
+
+def parse_values(name: str, text: str) -> list[float]:
+    """``v1,v2,...`` or ``start:stop:step`` (stop included when the steps land on it)."""
+    text = text.strip()
+    if not text:
+        raise ConfigError(f"sweep {name}: empty list of values; give NAME=v1,v2,... "
+                          "or NAME=start:stop:step")
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise ConfigError(f"sweep {name}={text!r}: a range is start:stop:step")
+        start, stop, step = (_number(name, p) for p in parts)
+        if step <= 0 or stop < start:
+            raise ConfigError(f"sweep {name}={text!r}: a range needs step > 0 and "
+                              "stop >= start")
+        n = math.floor((stop - start) / step + 1e-9)
+        if n + 1 > MAX_VALUES:
+            raise ConfigError(f"sweep {name}={text!r}: {n + 1} values; at most {MAX_VALUES}")
+        return [round(start + k * step, 12) for k in range(n + 1)]
+    items = text.split(",")
+    if any(not item.strip() for item in items):
+        raise ConfigError(f"sweep {name}={text!r}: empty value in the list")
+    values = [_number(name, item) for item in items]
+    if len(set(values)) != len(values):
+        raise ConfigError(f"sweep {name}={text!r}: repeated value")
+    return values
+
+
+def parse_sweep(specs: Sequence[str]) -> dict[str, list[float]]:
+    """``["NAME=values", ...]`` -> ``{NAME: [float, ...]}``; one-line errors."""
+    if not specs:
+        raise ConfigError("give at least one NAME=v1,v2,... to sweep")
+    out: dict[str, list[float]] = {}
+    for spec in specs:
+        name, sep, text = spec.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise ConfigError(f"sweep {spec!r} is not of the form NAME=v1,v2,...")
+        if name not in SPECS:
+            raise ConfigError("sweep: " + unknown_name_message(name, SPECS))
+        if name in out:
+            raise ConfigError(f"sweep: parameter {name} is given twice")
+        values = parse_values(name, text)
+        spec_ = SPECS[name]
+        for v in values:
+            if not spec_.contains(v):
+                raise ConfigError(f"sweep {name}={v:g} {spec_.unit} is out of range; allowed: "
+                                  f"{spec_.allowed()}")
+        out[name] = values
+    return out
+
+
+def run_sweep(values: dict[str, list[float]], base: Config | None = None,
+              laws: Sequence[str] | None = None, law: str = "damping",
+              t_end: float = 30.0, excitation: Excitation | None = None,
+              workers: int | None = None, client: Any = None,
+              progress: bool | None = None, window_start: float | None = None) -> Any:
+    """Run the grid of ``values`` (times ``laws``) and return the per-case metrics."""
+    cases = grid(base, laws=list(laws) if laws else None, **values)
+    ds = simulate_many(cases, law=law, t_end=t_end, excitation=excitation, workers=workers,
+                       client=client, progress=progress, keep_series=False,
+                       window_start=window_start)
+    ds.attrs["swept"] = ",".join(values)
+    ds.attrs["laws"] = ",".join(laws) if laws else law
+    return ds
+
+
+def metrics_table(ds: Any) -> tuple[list[str], list[list[Any]]]:
+    """Header and rows (one per case) of a sweep's metrics: labels first, then metrics."""
+    labels = [n for n in ds.coords if n != "case" and ds[n].dims == ("case",)]
+    names = [n for n in ds.data_vars if ds[n].dims == ("case",)]
+    header = ["case", *labels, *names]
+    rows = []
+    for i in range(ds.sizes["case"]):
+        rows.append([int(ds["case"].values[i])]
+                    + [ds[n].values[i].item() if hasattr(ds[n].values[i], "item")
+                       else ds[n].values[i] for n in labels + names])
+    return header, rows
+
+
+def sweep_lines(ds: Any, x_name: str) -> tuple[np.ndarray, list[tuple[str, dict[str, Any]]]]:
+    """Group a sweep by everything but ``x_name``: the x values and one line per group."""
+    others = [n for n in ds.coords if n not in ("case", x_name) and ds[n].dims == ("case",)]
+    x_all = np.asarray(ds[x_name].values, dtype=float)
+    xs = np.unique(x_all)
+    keys = [tuple(ds[n].values[i].item() for n in others) for i in range(ds.sizes["case"])]
+    metric_names = [n for n in ds.data_vars if ds[n].dims == ("case",)
+                    and ds[n].dtype.kind == "f"]
+    lines = []
+    for key in dict.fromkeys(keys):
+        idx = [i for i, k in enumerate(keys) if k == key]
+        order = np.argsort(x_all[idx])
+        idx = [idx[j] for j in order]
+        metrics = {}
+        for m in metric_names:
+            col = np.full(xs.size, np.nan)
+            col[np.searchsorted(xs, x_all[idx])] = ds[m].values[idx]
+            metrics[m] = col
+        label = ", ".join(f"{n}={v:g}" if isinstance(v, float) else f"{n}={v}"
+                          for n, v in zip(others, key, strict=True)) or "all cases"
+        lines.append((label, metrics))
+    return xs, lines
