@@ -1,0 +1,182 @@
+"""The paper studies: the table matches the paper's text, verdicts follow the rule, and the
+report's numbers are the computed ones."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cditm
+from cditm.studies import paper as P
+from cditm.studies.report import NOT_AVAILABLE, write_paper_report
+
+PAPER = Path("/work/shared/paper/cditm_paper.md")
+
+# Read from the paper's Section IV by hand: (parameter, first, last, fixed values)
+EXPECTED = {
+    "fig4": ("theta1y_amp", 4, 8, {"theta1x_amp": 0}),
+    "fig5": ("theta1x_amp", 4, 8, {"theta1y_amp": 0}),
+    "fig6": ("F1s", 25, 54, {"delta1": 11}),
+    "fig7": ("delta1", 8, 24, {"F1s": 40}),
+    "fig8": ("L_PD", 0.6, 1.8, {"theta2y": 45, "delta1": 24}),
+    "fig9": ("theta2y", 30, 60, {"L_PD": 1.2, "delta1": 24}),
+    "fig10": ("beta1", 0, 120, {"delta1": 24}),
+    "fig11": ("L_EF", 0.25, 2, {"delta1": 24}),
+    "fig12": ("beta2", 0, 80, {"delta1": 24, "theta1x_amp": 0, "theta1y_amp": 6}),
+    "fig13": ("beta2", 0, 80, {"delta1": 24, "theta1x_amp": 6, "theta1y_amp": 0}),
+    "fig14": ("L_MN", 0.25, 2.5, {"delta1": 24, "theta1x_amp": 0, "theta1y_amp": 6}),
+    "fig15": ("L_MN", 0.25, 2.5, {"delta1": 24, "theta1x_amp": 6, "theta1y_amp": 0}),
+}
+
+
+def _norm(text: str) -> str:
+    return re.sub(r"\s+", " ", text).strip()
+
+
+def test_every_study_uses_the_papers_range_and_fixed_values():
+    assert [s.key for s in P.STUDIES] == list(EXPECTED)
+    for s in P.STUDIES:
+        param, lo, hi, fixed = EXPECTED[s.key]
+        assert s.param == param
+        assert s.values[0] == lo and s.values[-1] == hi and s.paper_range == (lo, hi)
+        assert np.all(np.diff(s.values) > 0)
+        assert s.fixed == fixed
+        for case, value in zip(s.cases(), s.values, strict=True):
+            assert getattr(case.config, param) == value
+            for name, v in fixed.items():
+                assert getattr(case.config, name) == v
+            # everything else is Table 1
+            untouched = {k: v for k, v in cditm.Config().as_dict().items()
+                         if k not in fixed and k != param}
+            assert {k: case.config.as_dict()[k] for k in untouched} == untouched
+        assert s.figure == f"Fig. {s.key[3:]}"
+
+
+def test_section_v_settings():
+    assert P.SECTION_V["reduction"]["rolls"] == (4.0, 8.0)
+    assert P.SECTION_V["reduction"]["threshold"] == 0.76
+    assert P.SECTION_V["tension"]["band"] == (7.94, 13.94)
+    assert P.SECTION_V["sea"]["states"] == (4, 6)
+
+
+@pytest.mark.skipif(not PAPER.exists(), reason="the paper's text is not on this machine")
+def test_claims_are_quoted_verbatim_from_the_paper():
+    text = _norm(PAPER.read_text(encoding="utf-8"))
+    for s in P.STUDIES:
+        assert _norm(s.claim) in text, s.key
+    for key, item in P.SECTION_V.items():
+        for field in ("claim", "claim2"):
+            if field in item:
+                assert _norm(item[field]) in text, key
+
+
+def test_study_metrics_equal_single_runs():
+    study = P.STUDIES[2]  # Fig. 6, F1s
+    picked = P.Study(**{**study.__dict__, "values": (25.0, 54.0)})
+    (result,), n = P.run_studies([picked], t_end=8.0, workers=2)
+    assert n == 2
+    for i, v in enumerate(picked.values):
+        single = cditm.simulate(cditm.Config(F1s=v, delta1=11.0), t_end=8.0).summary()
+        assert result.metrics["psi_i_max"][i] == single["psi_i"]["max"]
+        assert result.metrics["psi_i_range"][i] == single["psi_i"]["range"]
+
+
+def test_period_of_a_sine_is_recovered():
+    t = np.arange(0, 40, 0.01)
+    p = P.swing_period(t, 3 * np.sin(2 * np.pi * t / 2.5) + 1.0, 5.0)
+    assert p["crossing"] == pytest.approx(2.5, rel=1e-3)
+    assert p["spectrum"] == pytest.approx(2.5, rel=0.01)
+
+
+def test_sea_state_study_with_a_stand_in_factory():
+    # the study's plumbing with regular motion standing in for the irregular package
+    from cditm.excitation import RegularMotion
+
+    def factory(state, seed):
+        return RegularMotion(0.0, np.radians(state), 6.0)
+
+    out = P.sea_state_comparison(factory, states=(4, 6), seed=1, t_end=12.0, workers=1)
+    assert out["available"] and out["n_cases"] == 4
+    for row in out["rows"]:
+        comp = out["comparisons"][row["state"]]
+        assert row["reduction_range"] == pytest.approx(
+            1 - comp.metrics["damping"]["psi_i_range"] / comp.metrics["none"]["psi_i_range"])
+    assert out["verdict"] in ("reproduced", "partly", "not reproduced")
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    run, info = write_paper_report(out, workers=2, progress=False)
+    return run, info, (out / "report.md").read_text(encoding="utf-8"), out
+
+
+def _section(md: str, heading: str) -> str:
+    start = md.index(heading)
+    nxt = md.find("\n### ", start + 1)
+    return md[start:nxt if nxt > 0 else None]
+
+
+def _table(block: str) -> list[list[str]]:
+    rows = [ln for ln in block.splitlines() if ln.startswith("|")]
+    return [[c.strip() for c in r.strip("|").split("|")] for r in rows[2:]]
+
+
+def test_report_numbers_are_the_computed_ones(report):
+    run, _, md, _ = report
+    assert run.stats["cases"] > 300
+    for r in run.studies:
+        block = _section(md, f"### {r.study.figure}:")
+        rows = _table(block)
+        assert len(rows) == len(r.study.values)
+        cols = [f"{sw}_{m}" for sw in r.study.swings for m in ("max", "range")]
+        for i, row in enumerate(rows):
+            assert float(row[0]) == pytest.approx(r.x[i])
+            for j, c in enumerate(cols):
+                assert float(row[j + 1]) == pytest.approx(r.metrics[c][i], abs=6e-4)
+        assert f"Verdict: **{r.verdict}**" in block
+    # the verdicts follow from the computed checks
+    for r in run.studies:
+        assert r.verdict == P.verdict([c.passed for c in r.checks])
+
+
+def test_report_section_v_numbers(report):
+    run, _, md, _ = report
+    block = _section(md, "### Peak swing reduction")
+    rows = _table(block)
+    for row, red in zip(rows, run.reduction["rows"], strict=True):
+        comp = run.regular[red["roll"]]
+        assert float(row[1]) == pytest.approx(comp.metrics["none"]["psi_i_max"], abs=6e-4)
+        assert float(row[4]) == pytest.approx(comp.metrics["damping"]["psi_i_min"], abs=6e-4)
+        assert float(row[5].rstrip(" %")) == pytest.approx(100 * red["positive"], abs=0.051)
+        assert red["positive"] == pytest.approx(
+            1 - comp.metrics["damping"]["psi_i_max"] / comp.metrics["none"]["psi_i_max"])
+    worst = min(min(r["positive"], r["negative"]) for r in run.reduction["rows"])
+    assert (run.reduction["verdict"] == "reproduced") == (worst > 0.76)
+    ten = _table(_section(md, "### Tension of tagline II"))
+    for row, t in zip(ten, run.tension["rows"], strict=True):
+        assert float(row[2]) == pytest.approx(t["T2_max"], abs=6e-4)
+    best = run.search["best"]
+    assert f"smallest reduction {100 * best['worst']:.1f} %" in md
+    assert best["admissible"] and best["delta1"] <= best["F1s"]
+
+
+def test_report_files_and_footer(report):
+    run, info, md, out = report
+    for name in info["figures"]:
+        assert (out / name).stat().st_size > 1000
+        assert f"]({name})" in md
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert html.count("data:image/png;base64,") == len(info["figures"])
+    assert f"Cases simulated: {run.stats['cases']}" in md
+    assert "Simulated time:" in md and "Wall time:" in md
+    if not P.sea_available():
+        assert NOT_AVAILABLE in md
+
+
+def test_paper_is_fast_enough(report):
+    _, info, _, _ = report
+    assert info["total_s"] < 15.0

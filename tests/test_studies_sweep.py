@@ -1,0 +1,211 @@
+"""Sweeps, the verdict rule, compare and validate."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cditm
+from cditm.cli import main
+from cditm.errors import ConfigError
+from cditm.studies import verdict as V
+from cditm.studies.compare import compare
+from cditm.studies.rigdata import read_measured_csv, synthetic_measurement, write_synthetic_csv
+from cditm.studies.sweep import parse_sweep, run_sweep
+from cditm.studies.validate import validate
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "synthetic_rig_roll8.csv"
+
+# ---------------------------------------------------------------- verdict rule
+
+
+X = np.arange(8.0)
+
+
+@pytest.mark.parametrize(("y", "trend"), [
+    (1 + 0.5 * X, "increasing"),
+    (5 - 0.5 * X, "decreasing"),
+    (np.full(8, 3.0) + 0.01 * np.sin(X), "flat"),
+    ((X - 3.5) ** 2, "interior minimum"),
+    (-(X - 3.5) ** 2, "interior maximum"),
+    (np.array([0, 2, 0, 2, 0, 2, 0, 2.0]), "mixed"),
+    (1 + 0.5 * X + np.array([0, 0.8, -0.8, 0.8, -0.8, 0.8, -0.8, 0]), "increasing"),
+])
+def test_trend_classes(y, trend):
+    assert V.classify_trend(X, y) == trend
+
+
+def test_tolerance_and_order():
+    # a rise smaller than the tolerance is flat; unsorted x is sorted first
+    assert V.classify_trend(X, 10 + 0.01 * X) == "flat"
+    assert V.classify_trend(X[::-1], (1 + 0.5 * X)[::-1]) == "increasing"
+    assert V.tolerance([1.0, 10.0]) == pytest.approx(0.2)
+
+
+def test_checks_and_verdict():
+    y = (X - 4) ** 2
+    assert V.check("m", X, y, "interior minimum", at=4.0).passed
+    assert V.check("m", X, y, "interior minimum", at=4.5).passed  # within one step
+    assert not V.check("m", X, y, "interior minimum", at=7.0).passed
+    assert not V.check("m", X, y, "increasing").passed
+    wiggly = np.array([0, 1, 0.5, 0.2, 0.1, 0.3, 0.2, 0.25])
+    assert V.check("m", X, wiggly, "overall increasing").passed
+    assert not V.check("m", X, wiggly, "increasing").passed
+    assert V.verdict([True, True]) == "reproduced"
+    assert V.verdict([True, False]) == "partly"
+    assert V.verdict([False, False]) == "not reproduced"
+    with pytest.raises(ValueError):
+        V.check("m", X, y, "wobbly")
+
+
+# ---------------------------------------------------------------- sweep specs
+
+
+def test_parse_lists_and_ranges():
+    assert parse_sweep(["F1s=25:54:5", "delta1=11,24"]) == {
+        "F1s": [25, 30, 35, 40, 45, 50], "delta1": [11.0, 24.0]}
+    assert parse_sweep(["L_PD=0.6:1.8:0.3"])["L_PD"] == [0.6, 0.9, 1.2, 1.5, 1.8]
+
+
+@pytest.mark.parametrize(("specs", "fragment"), [
+    (["F1z=1,2"], "did you mean 'F1s'"),
+    (["F1s="], "empty list"),
+    (["F1s=1,,2"], "empty value"),
+    (["F1s=1,abc"], "'abc' is not a number"),
+    (["F1s=1", "F1s=2"], "given twice"),
+    (["F1s=1,1"], "repeated value"),
+    (["F1s=5:1:1"], "stop >= start"),
+    (["F1s=1:2"], "start:stop:step"),
+    (["F1s=-3"], "out of range"),
+    (["F1s"], "NAME=v1,v2"),
+    ([], "at least one"),
+])
+def test_bad_sweep_specs_get_one_line_errors(specs, fragment, capsys, tmp_path):
+    with pytest.raises(ConfigError, match=None) as info:
+        parse_sweep(specs)
+    assert fragment in str(info.value)
+    code = main(["sweep", *specs, "--out-dir", str(tmp_path / "s"), "--no-plot"])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and err.startswith("cditm: error:")
+    assert not (tmp_path / "s" / "sweep.csv").exists()
+
+
+def test_sweep_metrics_equal_single_runs():
+    ds = run_sweep({"theta1y_amp": [4.0, 8.0]}, laws=["none", "damping"], t_end=8.0,
+                   workers=2, progress=False)
+    assert ds.sizes["case"] == 4
+    for i in range(4):
+        law = str(ds["law"].values[i])
+        cfg = cditm.Config(theta1y_amp=float(ds["theta1y_amp"].values[i]))
+        s = cditm.simulate(cfg, law=law, t_end=8.0).summary()
+        assert ds["psi_i_max"].values[i] == s["psi_i"]["max"]
+        assert ds["psi_o_range"].values[i] == s["psi_o"]["range"]
+        assert ds["T2_max"].values[i] == s["tension_N"]["T2"]["max"]
+
+
+def test_sweep_picks_up_extra_metrics_a_law_adds():
+    from cditm.batch import _metric_row
+
+    s = cditm.simulate(t_end=4.0)
+    summary = dict(s.summary(), winch={"power_W": {"max": 12.5, "unit": "W"}, "slack": 0})
+    row = _metric_row(summary, s)
+    assert row["winch_power_W_max"] == 12.5 and row["winch_slack"] == 0.0
+    assert row["tension_demand_min"] == pytest.approx(s.tension_demand[
+        s.t >= s.window[0] - 1e-12].min())
+
+
+def test_sweep_cli_writes_csv_netcdf_and_figures(tmp_path, capsys):
+    out = tmp_path / "sw"
+    code = main(["sweep", "F1s=25,40", "delta1=11,24", "--t-end", "8", "--workers", "2",
+                 "--out-dir", str(out), "--json"])
+    assert code == 0
+    printed = json.loads(capsys.readouterr().out)
+    with open(out / "sweep.csv", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(ln for ln in fh if not ln.startswith("#")))
+    assert len(rows) == 4 and {"F1s", "delta1", "psi_i_max", "T2_max", "status"} <= set(rows[0])
+    import xarray as xr
+
+    with xr.open_dataset(out / "sweep.nc", engine="scipy") as ds:
+        for i, row in enumerate(rows):
+            assert float(row["psi_i_max"]) == pytest.approx(float(ds["psi_i_max"][i]), rel=1e-9)
+            single = cditm.simulate(cditm.Config(F1s=float(row["F1s"]),
+                                                 delta1=float(row["delta1"])), t_end=8.0)
+            assert float(row["psi_i_range"]) == pytest.approx(
+                single.summary()["psi_i"]["range"], rel=1e-9)
+    assert (out / "sweep_F1s.png").stat().st_size > 1000
+    assert (out / "sweep_delta1.png").exists() and len(printed["rows"]) == 4
+
+
+# ---------------------------------------------------------------- compare
+
+
+def test_compare_reductions():
+    comp, rows = compare(cditm.Config(), ["damping"], t_end=10.0, workers=1)
+    assert list(comp.metrics) == ["none", "damping"]
+    (row,) = rows
+    wo, wi = comp.metrics["none"], comp.metrics["damping"]
+    peak = lambda m: max(abs(m["psi_i_max"]), abs(m["psi_i_min"]))  # noqa: E731
+    assert row["peak"] == pytest.approx(1 - peak(wi) / peak(wo))
+    assert row["rms"] == pytest.approx(1 - wi["psi_i_rms"] / wo["psi_i_rms"])
+
+
+def test_compare_cli(tmp_path, capsys):
+    code = main(["compare", "--laws", "none,damping", "--t-end", "10", "--json",
+                 "--plot", str(tmp_path / "c.png"), "--plot-reduction", str(tmp_path / "r.png")])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["reduction"][0]["law"] == "damping"
+    assert (tmp_path / "c.png").exists() and (tmp_path / "r.png").exists()
+    assert main(["compare", "--laws", "nope"]) == 2
+    assert "unknown tension law" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- validate
+
+
+def test_example_file_is_labelled_synthetic_and_regenerates(tmp_path):
+    head = EXAMPLE.read_text(encoding="utf-8").splitlines()[0]
+    assert "SYNTHETIC" in head and "SYNTHETIC".lower() in EXAMPLE.name
+    again = write_synthetic_csv(tmp_path / "synthetic_again.csv")
+    strip = lambda p: [ln for ln in p.read_text().splitlines() if not ln.startswith("#")]  # noqa: E731
+    assert strip(again) == strip(EXAMPLE)
+
+
+def test_validate_recovers_the_synthetic_delay_and_noise():
+    measured = read_measured_csv(EXAMPLE)
+    result = cditm.simulate(cditm.Config(theta1y_amp=8.0), t_end=float(measured["t"][-1]))
+    out = validate(measured, result)
+    psi = out["signals"]["psi_i"]
+    assert psi["lag_s"] == pytest.approx(0.25, abs=0.01)
+    # Gaussian noise of sd 0.3 deg: mean |noise| = 0.3 sqrt(2/pi) = 0.239 deg
+    assert psi["mean_abs_deviation_lag_removed"] == pytest.approx(0.3 * np.sqrt(2 / np.pi),
+                                                                  rel=0.1)
+    assert psi["rms_error_lag_removed"] == pytest.approx(0.3, rel=0.1)
+    assert psi["mean_abs_deviation"] > 2 * psi["mean_abs_deviation_lag_removed"]
+    assert psi["ratio_to_measured_range"] == pytest.approx(
+        psi["mean_abs_deviation"] / psi["measured_range"])
+    assert out["signals"]["T2"]["lag_s"] == pytest.approx(0.25, abs=0.01)
+
+
+def test_validate_without_delay_or_noise_is_exact():
+    m = synthetic_measurement(delay=0.0, noise_deg=0.0, noise_N=0.0, t_end=12.0, sample_dt=0.01)
+    result = cditm.simulate(cditm.Config(theta1y_amp=8.0), t_end=12.0)
+    psi = validate(m, result)["signals"]["psi_i"]
+    assert psi["mean_abs_deviation"] < 1e-9 and abs(psi["lag_s"]) < 1e-3
+
+
+def test_validate_cli(tmp_path, capsys):
+    code = main(["validate", "--measured", str(EXAMPLE), "--set", "theta1y_amp=8", "--json",
+                 "--plot", str(tmp_path / "v.png")])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["signals"]["psi_i"]["lag_s"] == pytest.approx(0.25, abs=0.01)
+    assert (tmp_path / "v.png").exists()
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,x\n0,1\n1,2\n2,3\n3,4\n")
+    assert main(["validate", "--measured", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "no column 'psi_i'" in err and err.count("\n") == 1
