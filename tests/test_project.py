@@ -23,7 +23,7 @@ def test_readme_commands_are_the_ones_ci_runs():
     blocks = [b.strip() for b in re.findall(r"```bash\n(.*?)```", readme, re.S)]
     assert _ci_block("MAIN") == blocks[0]
     assert _ci_block("TEST") == blocks[1]
-    assert "cditm simulate" in blocks[0] and "pytest" in blocks[1]
+    assert "cditm paper" in blocks[0] and "pytest" in blocks[1]
 
 
 def test_example_config_is_table_1():

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from cditm.config import SPECS
+from cditm.config import SPECS, Config
 from cditm.results import package_version
 from cditm.studies import paper as P
 from cditm.studies.verdict import TAU_MIN, TOL_ABS, TOL_REL
@@ -222,7 +222,7 @@ def _search_section(search: dict[str, Any]) -> list[str]:
                    f"{gentle['F1s']:g} N, delta1 = {gentle['delta1']:g} N, c_damp = "
                    f"{gentle['c_damp']:g} N s/m: smallest reduction {_pct(gentle['worst'])} "
                    f"(tension of I up to {gentle['F1s'] + gentle['delta1']:g} N, against "
-                   "Table 1's 51 N).")
+                   f"Table 1's {Config().F1s + Config().delta1:g} N).")
     else:
         out.append(f"- The {_pct(search['threshold'])} reduction cannot be reached within this "
                    "range.")
