@@ -516,7 +516,9 @@ def sea_state_comparison(factory: Callable[[int, int], Excitation],
         passed += [r_range > 0, r_rms > 0]
     if len(rows) >= 2:
         passed.append(rows[-1]["reduction_range"] < rows[0]["reduction_range"])
+    labels = {s: str(e.describe().get("label", e.describe())) for s, e in excitations.items()}
     return {"available": True, "rows": rows, "comparisons": comps, "seed": seed,
+            "excitations": labels,
             "n_cases": n, "t_end": t_end, "verdict": verdict(passed)}
 
 

@@ -237,6 +237,9 @@ def _sea_section(sea: dict[str, Any], figures: dict[str, str]) -> list[str]:
         out += [f"- Irregular sea states: {NOT_AVAILABLE} (the `cditm.sea` package is not "
                 "installed).", ""]
         return out
+    out += ["- Ship motion (the paper gives no vessel data; the built-in parametric vessel at full "
+            "scale, so these angles are a full-size ship's, not the rig's):"]
+    out += [f"  - {label}" for label in sea.get("excitations", {}).values()]
     out += [f"- This model (seed {sea['seed']}, {sea['t_end']:g} s, crane-frame psi_i):", "",
             "| sea state | range without [deg] | range with [deg] | reduction of range | "
             "reduction of RMS |", "|---|---|---|---|---|"]
