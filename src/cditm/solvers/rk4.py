@@ -40,84 +40,56 @@ def _store(y, out, out_row):  # pragma: no cover - compiled
         out[out_row, q] = y[q]
 
 
-@njit(cache=True, nogil=True)
-def _rk4_chunk(y, base, h, n_steps, stride, p, code, out, out_row, psi_o_limit):  # pragma: no cover
-    """Advance ``y`` in place by ``n_steps`` RK4 steps of ``h`` [s] (ideal laws).
+def _make_rk4_chunk(rhs):
+    """A compiled RK4 chunk loop around the compiled right-hand side ``rhs``.
 
-    ``base`` rows 2i, 2i+1, 2i+2 hold the base motion at the start, middle and end of step i.
-    Every ``stride`` steps the state is stored in ``out[out_row]`` (row advancing). Returns
-    ``(status, steps_done)``. Calls :func:`cditm.dynamics.rhs_core`: laws without states.
+    Two loops are built, one per right-hand side: the ideal laws' (:func:`dyn.rhs_core`) keeps
+    the law-state hook out of its hot loop, which is 1.8x faster than one loop with a branch.
     """
-    n = y.size
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    obs = np.empty(dyn.N_OBS)
-    half = 0.5 * h
-    sixth = h / 6.0
-    for i in range(n_steps):
-        r = 2 * i
-        dyn.rhs_core(y, base, r, p, code, k1, obs)
-        for q in range(n):
-            tmp[q] = y[q] + half * k1[q]
-        dyn.rhs_core(tmp, base, r + 1, p, code, k2, obs)
-        for q in range(n):
-            tmp[q] = y[q] + half * k2[q]
-        dyn.rhs_core(tmp, base, r + 1, p, code, k3, obs)
-        for q in range(n):
-            tmp[q] = y[q] + h * k3[q]
-        dyn.rhs_core(tmp, base, r + 2, p, code, k4, obs)
-        finite = True
-        for q in range(n):
-            y[q] += sixth * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
-            if not math.isfinite(y[q]):
-                finite = False
-        if not finite:
-            return dyn.STATUS_NONFINITE, i + 1
-        if abs(y[1]) > psi_o_limit:
-            return dyn.STATUS_PSI_O_LIMIT, i + 1
-        if (i + 1) % stride == 0:
+
+    @njit(cache=True, nogil=True)
+    def chunk(y, base, h, n_steps, stride, p, code, out, out_row, psi_o_limit):  # pragma: no cover
+        """Advance ``y`` in place by ``n_steps`` RK4 steps of ``h`` [s].
+
+        ``base`` rows 2i, 2i+1, 2i+2 hold the base motion at the start, middle and end of step
+        i. Every ``stride`` steps the state is stored in ``out[out_row]`` (row advancing).
+        Returns ``(status, steps_done)``.
+        """
+        n = y.size
+        k1 = np.empty(n)
+        k2 = np.empty(n)
+        k3 = np.empty(n)
+        k4 = np.empty(n)
+        tmp = np.empty(n)
+        obs = np.empty(dyn.N_OBS)
+        half = 0.5 * h
+        sixth = h / 6.0
+        for i in range(n_steps):
+            r = 2 * i
+            rhs(y, base, r, p, code, k1, obs)
             for q in range(n):
-                out[out_row, q] = y[q]
-            out_row += 1
-    return dyn.STATUS_OK, n_steps
+                tmp[q] = y[q] + half * k1[q]
+            rhs(tmp, base, r + 1, p, code, k2, obs)
+            for q in range(n):
+                tmp[q] = y[q] + half * k2[q]
+            rhs(tmp, base, r + 1, p, code, k3, obs)
+            for q in range(n):
+                tmp[q] = y[q] + h * k3[q]
+            rhs(tmp, base, r + 2, p, code, k4, obs)
+            if not _combine(y, k1, k2, k3, k4, sixth):
+                return dyn.STATUS_NONFINITE, i + 1
+            if abs(y[1]) > psi_o_limit:
+                return dyn.STATUS_PSI_O_LIMIT, i + 1
+            if (i + 1) % stride == 0:
+                _store(y, out, out_row)
+                out_row += 1
+        return dyn.STATUS_OK, n_steps
+
+    return chunk
 
 
-@njit(cache=True, nogil=True)
-def _rk4_chunk_states(y, base, h, n_steps, stride, p, code, out, out_row,
-                      psi_o_limit):  # pragma: no cover - compiled
-    """:func:`_rk4_chunk` for laws with states of their own (:func:`cditm.dynamics.rhs`)."""
-    n = y.size
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    obs = np.empty(dyn.N_OBS)
-    half = 0.5 * h
-    sixth = h / 6.0
-    for i in range(n_steps):
-        r = 2 * i
-        dyn.rhs(y, base, r, p, code, k1, obs)
-        for q in range(n):
-            tmp[q] = y[q] + half * k1[q]
-        dyn.rhs(tmp, base, r + 1, p, code, k2, obs)
-        for q in range(n):
-            tmp[q] = y[q] + half * k2[q]
-        dyn.rhs(tmp, base, r + 1, p, code, k3, obs)
-        for q in range(n):
-            tmp[q] = y[q] + h * k3[q]
-        dyn.rhs(tmp, base, r + 2, p, code, k4, obs)
-        if not _combine(y, k1, k2, k3, k4, sixth):
-            return dyn.STATUS_NONFINITE, i + 1
-        if abs(y[1]) > psi_o_limit:
-            return dyn.STATUS_PSI_O_LIMIT, i + 1
-        if (i + 1) % stride == 0:
-            _store(y, out, out_row)
-            out_row += 1
-    return dyn.STATUS_OK, n_steps
+_rk4_chunk = _make_rk4_chunk(dyn.rhs_core)  # ideal laws
+_rk4_chunk_states = _make_rk4_chunk(dyn.rhs)  # laws with states of their own
 
 
 def default_dt(sample_dt: float, params: np.ndarray, code: int) -> float:
