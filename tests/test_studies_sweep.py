@@ -208,4 +208,4 @@ def test_validate_cli(tmp_path, capsys):
     bad.write_text("t,x\n0,1\n1,2\n2,3\n3,4\n")
     assert main(["validate", "--measured", str(bad)]) == 2
     err = capsys.readouterr().err
-    assert "no column 'psi_i'" in err and err.count("\n") == 1
+    assert "missing column(s) psi_i" in err and err.count("\n") == 1

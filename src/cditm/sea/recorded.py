@@ -23,7 +23,6 @@ record the ship is held at the last recorded pose with zero rates, and a warning
 
 from __future__ import annotations
 
-import csv
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -34,6 +33,7 @@ from scipy.interpolate import make_smoothing_spline
 
 from cditm.errors import ConfigError
 from cditm.excitation import ShipMotion
+from cditm.tables import read_csv_table
 
 REQUIRED = ("t", "theta1x", "theta1y")
 OPTIONAL = ("theta1z", "sway", "surge", "heave")
@@ -55,38 +55,12 @@ def read_motion_csv(path: str | Path) -> tuple[np.ndarray, dict[str, np.ndarray]
         One line naming the file and the row: missing column, non-numeric or NaN cell,
         time not increasing.
     """
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"cannot read motion file {path}: {exc.strerror}") from None
-    lines = [(i + 1, ln) for i, ln in enumerate(text.splitlines())
-             if ln.strip() and not ln.lstrip().startswith("#")]
-    if not lines:
-        raise ConfigError(f"{path}: no header row")
-    hline, header = lines[0]
-    cols = [c.strip() for c in next(csv.reader([header]))]
-    missing = [c for c in REQUIRED if c not in cols]
-    if missing:
-        raise ConfigError(f"{path}: line {hline} (header): missing column(s) {', '.join(missing)}"
-                          f"; need {', '.join(REQUIRED)} (optional {', '.join(OPTIONAL)})")
-    use = [c for c in (*REQUIRED, *OPTIONAL) if c in cols]
-    idx = [cols.index(c) for c in use]
+    table = read_csv_table(path, "motion", REQUIRED, OPTIONAL)
+    path = table.path
+    use = [c for c in (*REQUIRED, *OPTIONAL) if c in table.columns]
     rows, linenos = [], []
-    for lineno, ln in lines[1:]:
-        cells = [c.strip() for c in next(csv.reader([ln]))]
-        if len(cells) != len(cols):
-            raise ConfigError(f"{path}: line {lineno}: {len(cells)} cells, expected {len(cols)}")
-        row = []
-        for c, i in zip(use, idx, strict=True):
-            try:
-                v = float(cells[i])
-            except ValueError:
-                raise ConfigError(f"{path}: line {lineno}, column {c}: {cells[i]!r} is not a "
-                                  f"number") from None
-            if not math.isfinite(v):
-                raise ConfigError(f"{path}: line {lineno}, column {c}: {cells[i]!r} is not finite")
-            row.append(v)
+    for lineno, cells in table:
+        row = [table.number(lineno, cells, c) for c in use]
         if rows and row[0] <= rows[-1][0]:
             raise ConfigError(f"{path}: line {lineno}: t={row[0]:g} s is not after the previous "
                               f"row's t={rows[-1][0]:g} s (time must increase)")

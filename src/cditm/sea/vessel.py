@@ -32,7 +32,6 @@ angles are unchanged (ITTC Recommended Procedure 7.5-02-07-03.1 / Froude similar
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from cditm.errors import ConfigError
+from cditm.tables import read_csv_table
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 ROTATIONS = frozenset(("roll", "pitch", "yaw"))
@@ -221,41 +221,16 @@ class RAOTable:
 
 def read_rao_csv(path: str | Path) -> RAOTable:
     """Read a RAO table CSV (module docstring); bad content raises a one-line ConfigError."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"cannot read RAO file {path}: {exc.strerror}") from None
-    lines = [(i + 1, ln) for i, ln in enumerate(text.splitlines())
-             if ln.strip() and not ln.lstrip().startswith("#")]
-    if not lines:
-        raise ConfigError(f"{path}: no header row")
-    hline, header = lines[0]
-    cols = [c.strip() for c in next(csv.reader([header]))]
-    missing = [c for c in RAO_COLUMNS if c not in cols]
-    if missing:
-        raise ConfigError(f"{path}: line {hline} (header): missing column(s) "
-                          f"{', '.join(missing)}; expected {','.join(RAO_COLUMNS)}")
-    idx = {c: cols.index(c) for c in RAO_COLUMNS}
+    table = read_csv_table(path, "RAO", RAO_COLUMNS)
+    path = table.path
     rows: dict[tuple[float, str], list[tuple[float, float, float]]] = {}
-    for lineno, ln in lines[1:]:
-        cells = [c.strip() for c in next(csv.reader([ln]))]
-        if len(cells) != len(cols):
-            raise ConfigError(f"{path}: line {lineno}: {len(cells)} cells, expected {len(cols)}")
-        dof = cells[idx["dof"]].lower()
+    for lineno, cells in table:
+        dof = cells[table.index("dof")].lower()
         if dof not in DOFS:
-            raise ConfigError(f"{path}: line {lineno}: dof {cells[idx['dof']]!r} is not one of "
-                              f"{', '.join(DOFS)}")
-        vals = {}
-        for c in ("heading_deg", "omega_rad_s", "amplitude", "phase_deg"):
-            try:
-                v = float(cells[idx[c]])
-            except ValueError:
-                raise ConfigError(f"{path}: line {lineno}, column {c}: "
-                                  f"{cells[idx[c]]!r} is not a number") from None
-            if not math.isfinite(v):
-                raise ConfigError(f"{path}: line {lineno}, column {c}: {v} is not finite")
-            vals[c] = v
+            raise ConfigError(f"{path}: line {lineno}: dof {cells[table.index('dof')]!r} is not "
+                              f"one of {', '.join(DOFS)}")
+        vals = {c: table.number(lineno, cells, c)
+                for c in ("heading_deg", "omega_rad_s", "amplitude", "phase_deg")}
         if vals["omega_rad_s"] <= 0 or vals["amplitude"] < 0:
             raise ConfigError(f"{path}: line {lineno}: omega must be > 0 and amplitude >= 0")
         key = (vals["heading_deg"] % 360.0, dof)

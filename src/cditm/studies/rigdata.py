@@ -11,7 +11,6 @@ simulation delayed by ``delay`` seconds with Gaussian noise from a seeded
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +18,7 @@ import numpy as np
 
 from cditm.config import Config
 from cditm.errors import ConfigError
+from cditm.tables import read_csv_table
 
 REQUIRED = ("t", "psi_i")
 OPTIONAL = ("psi_o", "T1", "T2", "T3")
@@ -29,32 +29,13 @@ SYNTHETIC_DEFAULTS = {"roll": 8.0, "delay": 0.25, "noise_deg": 0.3, "noise_N": 0
 
 def read_measured_csv(path: str | Path) -> dict[str, np.ndarray]:
     """Columns of a measurement CSV (see the module docstring); one-line errors."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"cannot read measurement file {path}: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise ConfigError(f"measurement file {path} is not UTF-8 text") from None
-    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
-    if not lines:
-        raise ConfigError(f"measurement file {path} has no header row")
-    reader = csv.reader(lines)
-    header = [h.strip() for h in next(reader)]
-    for name in REQUIRED:
-        if name not in header:
-            raise ConfigError(f"measurement file {path}: no column {name!r} "
-                              f"(columns: {', '.join(header)})")
-    rows = list(reader)
-    try:
-        data = np.array([[float(v) for v in row] for row in rows], dtype=float)
-    except ValueError as exc:
-        raise ConfigError(f"measurement file {path}: a value is not a number ({exc})") from None
-    if data.ndim != 2 or data.shape[0] < 4 or data.shape[1] != len(header):
-        raise ConfigError(f"measurement file {path}: needs >= 4 rows of {len(header)} values")
-    cols = {h: data[:, k] for k, h in enumerate(header) if h in REQUIRED + OPTIONAL}
-    if not np.all(np.isfinite(data[:, [header.index(h) for h in cols]])):
-        raise ConfigError(f"measurement file {path}: non-finite values")
+    table = read_csv_table(path, "measurement", REQUIRED, OPTIONAL)
+    path = table.path
+    use = [h for h in table.columns if h in REQUIRED + OPTIONAL]
+    if len(table.rows) < 4:
+        raise ConfigError(f"measurement file {path}: needs >= 4 rows, has {len(table.rows)}")
+    data = np.array([[table.number(line, cells, h) for h in use] for line, cells in table])
+    cols = {h: data[:, k] for k, h in enumerate(use)}
     if np.any(np.diff(cols["t"]) <= 0):
         raise ConfigError(f"measurement file {path}: times t must increase strictly")
     return cols
