@@ -15,22 +15,17 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 import tracemalloc
 
 import numpy as np
 
 import cditm
 from cditm.batch import grid, simulate_many
+from timing import best_and_median
 
 
 def _time(fn, repeat: int = 3) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return best_and_median(fn, repeat)[0]
 
 
 def _peak_mb(fn) -> float:

@@ -16,14 +16,7 @@ import subprocess
 import sys
 import time
 
-
-def _best(fn, repeat: int) -> tuple[float, float]:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), statistics.median(times)
+from timing import best_and_median
 
 
 def main() -> int:
@@ -42,12 +35,12 @@ def main() -> int:
     config = cditm.Config()
     cditm.simulate(config)  # warm-up (loads or compiles the kernels)
     rows = {}
-    rows["simulate (default 30 s)"] = _best(lambda: cditm.simulate(config), args.repeat)
+    rows["simulate (default 30 s)"] = best_and_median(lambda: cditm.simulate(config), args.repeat)
 
     excitation = cditm.RegularMotion.from_config(config)
     problem, _ = build_problem(config, make_law("damping", config), excitation, 30.0, 0.01)
     times = np.arange(2 * 3000 + 1) * 0.005
-    rows["  base-motion sampling"] = _best(lambda: problem.base_rows(times), args.repeat)
+    rows["  base-motion sampling"] = best_and_median(lambda: problem.base_rows(times), args.repeat)
     base = problem.base_rows(times)
     states = np.empty((3001, 4))
 
@@ -56,10 +49,10 @@ def main() -> int:
         rk4._rk4_chunk(y, base, 0.01, 3000, 1, problem.params, problem.code, states, 1,
                        problem.psi_o_limit)
 
-    rows["  compiled RK4 loop"] = _best(kernel, args.repeat)
-    rows["  solve_rk4 total"] = _best(lambda: rk4.solve_rk4(problem), args.repeat)
+    rows["  compiled RK4 loop"] = best_and_median(kernel, args.repeat)
+    rows["  solve_rk4 total"] = best_and_median(lambda: rk4.solve_rk4(problem), args.repeat)
     result = cditm.simulate(config)
-    rows["to_xarray"] = _best(result.to_xarray, args.repeat)
+    rows["to_xarray"] = best_and_median(result.to_xarray, args.repeat)
 
     exe = shutil.which("cditm") or f"{sys.executable} -m cditm.cli"
     fresh = []

@@ -12,16 +12,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
+
+from timing import best_and_median
 
 
 def _best(fn, repeat: int) -> float:
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return best_and_median(fn, repeat)[0]
 
 
 def main() -> int:

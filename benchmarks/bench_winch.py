@@ -10,18 +10,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import sys
-import time
 
-
-def _best(fn, repeat: int) -> tuple[float, float]:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), statistics.median(times)
+from timing import best_and_median
 
 
 def main() -> int:
@@ -40,7 +31,8 @@ def main() -> int:
     rows = {}
     for label, config, law in cases:
         r = cditm.simulate(config, law=law)  # warm-up (loads or compiles the kernels)
-        best, median = _best(lambda c=config, w=law: cditm.simulate(c, law=w), args.repeat)
+        best, median = best_and_median(lambda c=config, w=law: cditm.simulate(c, law=w),
+                                       args.repeat)
         rows[label] = {"best_ms": 1e3 * best, "median_ms": 1e3 * median,
                        "dt_s": r.solver["dt"], "steps": r.solver["steps"]}
     ref = rows["damping"]["best_ms"]
