@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import make_smoothing_spline
 
 from cditm.errors import ConfigError
 from cditm.excitation import ShipMotion
@@ -147,7 +146,7 @@ class RecordedMotion:
         splines = {}
         for c, v in self.columns.items():
             y = np.radians(v) if c in ANGLE_COLUMNS else np.asarray(v, dtype=float)
-            splines[c] = make_smoothing_spline(t, y, lam=self.smoothing)
+            splines[c] = _smoothing_spline(t, y, lam=self.smoothing)
         object.__setattr__(self, "t", t)
         object.__setattr__(self, "splines", splines)
 
@@ -202,3 +201,10 @@ class RecordedMotion:
             "duration_s": self.duration,
             "smoothing": "gcv" if self.smoothing is None else self.smoothing,
         }
+
+
+def _smoothing_spline(t: np.ndarray, y: np.ndarray, lam: float | None) -> object:
+    """:func:`scipy.interpolate.make_smoothing_spline`, imported when first needed."""
+    from scipy.interpolate import make_smoothing_spline
+
+    return make_smoothing_spline(t, y, lam=lam)

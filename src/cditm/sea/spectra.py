@@ -16,7 +16,6 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from scipy import integrate
 
 from cditm.errors import ConfigError
 
@@ -96,6 +95,8 @@ def jonswap_normalisation(gamma: float, sigma_a: float = SIGMA_A,
     def f(x: float) -> float:
         return float(_jonswap_shape(np.array([x]), gamma, sigma_a, sigma_b)[0])
 
+    from scipy import integrate  # here, not at import: it costs 0.15 s of start-up
+
     parts = [integrate.quad(f, a, b, limit=200, epsabs=0, epsrel=1e-12)[0]
              for a, b in ((0.0, 0.8), (0.8, 1.0), (1.0, 1.3), (1.3, 4.0), (4.0, np.inf))]
     return (1.0 / 16.0) / math.fsum(parts)
@@ -160,6 +161,8 @@ def energy_band(hs: float, tp: float, gamma: float | None = None,
         gamma = dnv_gamma(hs, tp) if hs > 0 else 1.0
     x = np.concatenate([np.linspace(0.2, 1.5, 4000), np.geomspace(1.5, 60.0, 4000)[1:]])
     f = _jonswap_shape(x, float(gamma), SIGMA_A, SIGMA_B)
+    from scipy import integrate
+
     cum = integrate.cumulative_trapezoid(f, x, initial=0.0)
     # the part above x = 60 is (5/16)/(4 * 60^4) of the PM-like tail: add it to the total
     total = cum[-1] + 5.0 / 64.0 * 60.0**-4
