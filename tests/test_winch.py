@@ -203,7 +203,9 @@ def test_winch_outputs_have_units_and_reach_csv(tmp_path):
                            ("v_line", "m/s"), ("stretch", "m"), ("T_ref", "N")):
             assert r.units[f"{name}{k}"][0] == unit
     # mechanical power is tension x line speed
-    assert np.allclose(r["P_winch2"], r["T2"] * r["v_line2"])
+    # tension x paid-out speed; v_line is positive hauling in
+    assert np.allclose(r["P_winch2"], -r["T2"] * r["v_line2"])
+    assert r["P_winch2"].min() < 0.0 < r["P_winch2"].max()
     ds = r.to_xarray()
     assert ds["tau1"].attrs["units"] == "N m"
     from cditm.output import write_dataset

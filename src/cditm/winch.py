@@ -26,10 +26,11 @@ removes the tension error ``e`` at the tension-loop bandwidth ``w_T`` (``winch_t
     Tension tracking of the eq. 24 damping command: ``e = |F| - F_ref``,
     ``F_ref = F_s + clip(c_damp dL/dt, -delta, delta)``.
 
-Outputs per winch: angle, speed, line speed, torque, rope power ``|F| r q'`` (positive while
-hauling in against the tension), stretch and reference tension; band adherence (time outside
-the band, worst excursion) and slack events (``stretch < 0``), with their start and end
-interpolated between output samples.
+Outputs per winch: angle, speed, line speed, torque, mechanical power = tension x paid-out
+speed ``= -|F| r q'`` (positive while the rope pulls line off the drum and drives the winch,
+negative while the winch hauls in against the tension), stretch and reference tension; band
+adherence (time outside the band, worst excursion) and slack events (``stretch < 0``), with
+their start and end interpolated between output samples.
 """
 
 from __future__ import annotations
@@ -119,7 +120,8 @@ WINCH_VARIABLES: dict[str, tuple[str, str]] = {
     "dq{k}": ("deg/s", "winch {t} speed, hauling in positive"),
     "v_line{k}": ("m/s", "tagline {t} line speed at the drum, r q', hauling in positive"),
     "tau{k}": ("N m", "winch {t} torque (eq. 22)"),
-    "P_winch{k}": ("W", "winch {t} mechanical power to the rope, |F| r q' (negative: paying out)"),
+    "P_winch{k}": ("W", "winch {t} mechanical power, tension x paid-out speed (negative: the "
+                        "winch hauls in against the tension)"),
     "stretch{k}": ("m", "tagline {t} stretch, eq. 23's bracket (negative: slack)"),
     "T_ref{k}": ("N", "tension winch {t}'s controller drives toward"),
 }
@@ -136,7 +138,7 @@ def winch_variables(states: np.ndarray, obs: np.ndarray, r: float
         tension = obs[:, dyn.OBS_T + k]
         values = {
             "q": np.degrees(q), "dq": np.degrees(w), "v_line": r * w,
-            "tau": obs[:, dyn.OBS_TAU + k], "P_winch": tension * r * w,
+            "tau": obs[:, dyn.OBS_TAU + k], "P_winch": -tension * r * w,
             "stretch": obs[:, dyn.OBS_STRETCH + k], "T_ref": obs[:, dyn.OBS_TREF + k],
         }
         for pattern, (unit, text) in WINCH_VARIABLES.items():
