@@ -1,0 +1,189 @@
+"""``cditm params``, ``statics``, ``simulate`` and ``seastates``: one configuration."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from typing import Any
+
+from cditm import __version__
+from cditm.cli.common import (
+    EXIT_STOPPED,
+    add_config_options,
+    load_config,
+    num,
+    print_json,
+)
+from cditm.config import PARAMS
+from cditm.errors import CditmError
+from cditm.laws import law_names
+from cditm.sea.options import add_sea_options, cmd_seastates, excitation_from_args
+from cditm.settings import RunSettings, load_run_settings
+from cditm.statics import TAGLINES, solve_statics
+
+
+def register(sub: Any) -> None:
+    """Add this module's sub-commands to the ``cditm`` parser."""
+    p = sub.add_parser("params", help="list every parameter with value, unit and meaning")
+    add_config_options(p)
+
+    p = sub.add_parser("statics", help="static pre-tensions, thresholds and hoist tension")
+    add_config_options(p)
+
+    p = sub.add_parser("simulate", help="simulate the crane with CDITM")
+    add_config_options(p)
+    p.add_argument("--law", choices=law_names(), help="tension law (default damping)")
+    p.add_argument("--t-end", type=float, metavar="S", help="duration [s] (default 30)")
+    p.add_argument("--sample-dt", type=float, metavar="S", help="output interval [s] (0.01)")
+    p.add_argument("--dt", type=float, metavar="S", help="RK4 step [s] (default: auto)")
+    p.add_argument("--method", help="rk4 (default) or a SciPy method: DOP853, RK45, Radau")
+    p.add_argument("--window-start", type=float, metavar="S",
+                   help="start of the evaluation window [s] (default: one period)")
+    p.add_argument("--out", action="append", default=[], metavar="FILE",
+                   help="write the time series (.nc or .csv; repeatable)")
+    p.add_argument("--plot", metavar="FILE.png", help="figure of swing and tensions")
+    add_sea_options(p)
+
+    p = sub.add_parser("seastates", help="the WMO sea-state code table (Hs, Tp)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of text")
+
+
+def cmd_params(args: argparse.Namespace) -> int:
+    config = load_config(args)
+    try:
+        derived = solve_statics(config).as_dict()
+    except CditmError:
+        derived = {}
+    rows = []
+    for spec in PARAMS:
+        value = getattr(config, spec.name)
+        if value is None:
+            value = derived.get(spec.name)
+        rows.append({
+            "name": spec.name, "value": value, "unit": spec.unit, "section": spec.section,
+            "derived": getattr(config, spec.name) is None, "allowed": spec.allowed(),
+            "meaning": spec.meaning,
+        })
+    if args.json:
+        print_json(rows)
+        return 0
+    nw = max(12, *(len(r["name"]) for r in rows))
+    uw = max(7, *(len(r["unit"]) for r in rows))
+    aw = max(22, *(len(r["allowed"]) for r in rows))
+    print(f"{'name':<{nw}} {'value':>10} {'unit':<{uw}} {'allowed':<{aw}} meaning")
+    for r in rows:
+        value = "-" if r["value"] is None else f"{r['value']:.6g}"
+        print(f"{r['name']:<{nw}} {value:>10} {r['unit']:<{uw}} {r['allowed']:<{aw}} "
+              f"{r['meaning']}")
+    return 0
+
+
+def cmd_statics(args: argparse.Namespace) -> int:
+    config = load_config(args)
+    st = solve_statics(config)
+    if args.json:
+        out = st.as_dict() | {"derived": list(st.derived),
+                              "tagline_lengths_m": st.lengths.tolist()}
+        print_json(out)
+        return 0
+    print("static equilibrium, hoist vertical, ship at rest (eq. 24 pre-tensions)")
+    for k in range(3):
+        f, d = f"F{k + 1}s", f"delta{k + 1}"
+        lo, hi = st.F_s[k] - st.delta[k], st.F_s[k] + st.delta[k]
+        print(f"  tagline {TAGLINES[k]:<4} {f} = {st.F_s[k]:9.4f} N{_derived_tag(f, st):<11} "
+              f"{d} = {st.delta[k]:8.4f} N{_derived_tag(d, st):<11} band {lo:.4f}"
+              f"-{hi:.4f} N  length {st.lengths[k]:.4f} m")
+    print(f"  hoist tension = {st.hoist_tension:.4f} N "
+          f"(payload weight {config.m_P * config.g:.4f} N)")
+    return 0
+
+
+def _derived_tag(name: str, statics: Any) -> str:
+    return " (derived)" if name in statics.derived else ""
+
+
+def _format_summary(s: dict[str, Any], t_end: float) -> str:
+    w0, w1 = s["window_s"]
+    window = (f"evaluation window {w0:g}-{w1:g} s ({s['samples_in_window']} samples)"
+              if s["samples_in_window"] else
+              f"evaluation window: none (the run ended before t={w0:g} s)")
+    lines = [
+        f"cditm {__version__}: law {s['law']['law']}, {s['excitation'].get('label')}, "
+        f"t_end {t_end:g} s",
+        f"status: {s['status']} ({s['message']})",
+        window,
+        f"{'swing [deg]':<16}{'max':>10}{'min':>10}{'range':>10}{'rms':>10}",
+    ]
+    for name in ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial"):
+        m = s[name]
+        lines.append(f"{name:<16}{num(m['max'])}{num(m['min'])}{num(m['range'])}{num(m['rms'])}")
+    lines.append(f"{'tension [N]':<16}{'min':>10}{'max':>10}")
+    for name, m in s["tension_N"].items():
+        lines.append(f"{name:<16}{num(m['min'])}{num(m['max'])}")
+    if "winch" in s:
+        lines.append(f"{'winch':<8}{'band [N]':>16}{'outside [s]':>12}{'worst [N]':>10}"
+                     f"{'|tau| [N m]':>12}{'|w| [rad/s]':>12}{'|P| [W]':>9}{'slack':>6}")
+        for name, b in s["winch"]["band"].items():
+            u = s["winch"]["duty"][name]
+            n_slack = sum(1 for ev in s["winch"]["slack_events"] if ev["tagline"] == name)
+            band = f"{b['band_N'][0]:.2f}-{b['band_N'][1]:.2f}"
+            lines.append(f"{name:<8}{band:>16}{b['time_outside_s']:>12.3f}"
+                         f"{b['worst_excursion_N']:>10.3f}{u['torque_Nm']['peak']:>12.3f}"
+                         f"{u['speed_rad_s']['peak']:>12.3f}{u['power_W']['peak']:>9.3f}"
+                         f"{n_slack:>6d}")
+    for w in s["warnings"]:
+        lines.append(f"warning: {w}")
+    sol = s["solver"]
+    detail = f"dt={sol['dt']:g} s, {sol['steps']} steps" if "dt" in sol else (
+        f"rtol={sol['rtol']:g}, {sol['nfev']} evaluations")
+    lines.append(f"solver: {sol['method']} {detail}, {1e3 * sol['wall_time_s']:.1f} ms")
+    return "\n".join(lines)
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from cditm.output import check_output_path, write_dataset
+    from cditm.simulate import simulate
+
+    config = load_config(args)
+    run: RunSettings = load_run_settings(args.config).updated(
+        law=args.law, t_end=args.t_end, sample_dt=args.sample_dt, dt=args.dt,
+        method=args.method, window_start=args.window_start,
+    )
+    outs = [check_output_path(p) for p in args.out]
+    if args.plot:
+        from cditm.plotting import check_figure_path
+
+        check_figure_path(args.plot)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = simulate(
+            config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
+            method=run.method, window_start=run.window_start,
+            excitation=excitation_from_args(args),
+        )
+    for w in dict.fromkeys(str(c.message) for c in caught):
+        print(f"cditm: warning: {w}", file=sys.stderr)
+    if outs:
+        ds = result.to_xarray()
+        for path in outs:
+            write_dataset(ds, path)
+    if args.plot:
+        from cditm.plotting import plot_swing
+
+        plot_swing(result, args.plot)
+    summary = result.summary()
+    if args.json:
+        print_json(summary)
+    else:
+        print(_format_summary(summary, run.t_end))
+    for w in summary["warnings"]:
+        print(f"cditm: warning: {w}", file=sys.stderr)
+    if not result.success:
+        print(f"cditm: simulation {result.message}", file=sys.stderr)
+        return EXIT_STOPPED
+    return 0
+
+
+COMMANDS = {"params": cmd_params, "statics": cmd_statics, "simulate": cmd_simulate,
+            "seastates": cmd_seastates}

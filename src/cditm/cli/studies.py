@@ -1,0 +1,258 @@
+"""``cditm sweep``, ``paper``, ``compare`` and ``validate``: studies over many runs."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from cditm import __version__
+from cditm.cli.common import (
+    EXIT_STOPPED,
+    add_batch_options,
+    add_config_options,
+    load_config,
+    print_json,
+)
+from cditm.config import PARAMS
+from cditm.laws import law_names
+from cditm.settings import load_run_settings
+
+PARAMS_BY_NAME = {p.name: p for p in PARAMS}
+
+
+def register(sub: Any) -> None:
+    """Add this module's sub-commands to the ``cditm`` parser."""
+    p = sub.add_parser("sweep", help="sweep parameters: per-case metrics (CSV, NetCDF), figures")
+    p.add_argument("specs", nargs="*", metavar="NAME=VALUES",
+                   help="v1,v2,... or start:stop:step (inclusive); several give a grid")
+    p.add_argument("--config", metavar="FILE.toml", help="TOML file of parameters")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                   help="fix a parameter (repeatable)")
+    p.add_argument("--law", choices=law_names(), help="tension law (default damping)")
+    p.add_argument("--laws", metavar="A,B", help="several laws, one line each in the figures")
+    p.add_argument("--t-end", type=float, metavar="S", help="duration [s] (default 30)")
+    p.add_argument("--window-start", type=float, metavar="S",
+                   help="start of the evaluation window [s] (default: one period)")
+    add_batch_options(p)
+    p.add_argument("--out-dir", default="sweep", metavar="DIR",
+                   help="folder of sweep.csv, sweep.nc and the figures (default ./sweep)")
+    p.add_argument("--no-plot", action="store_true", help="no figures")
+    p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+
+    p = sub.add_parser("paper", help="reproduce the paper's Sections IV-V: figures and report")
+    p.add_argument("--out", default="report", metavar="DIR", help="output folder (./report)")
+    p.add_argument("--workers", type=int, metavar="N", help="worker threads (default: cores)")
+    p.add_argument("--json", action="store_true", help="print the verdicts as JSON")
+
+    p = sub.add_parser("compare", help="one scenario across laws: with vs without CDITM")
+    add_config_options(p)
+    p.add_argument("--laws", default="none,constant,damping", metavar="A,B,...",
+                   help="tension laws (default none,constant,damping; none is the baseline)")
+    p.add_argument("--t-end", type=float, metavar="S", help="duration [s] (default 30)")
+    p.add_argument("--plot", metavar="FILE.png", help="overlaid swing figure")
+    p.add_argument("--plot-reduction", metavar="FILE.png", help="reduction bar figure")
+
+    p = sub.add_parser("validate", help="a rig measurement against the simulation")
+    add_config_options(p)
+    p.add_argument("--measured", required=True, metavar="FILE.csv",
+                   help="columns t [s], psi_i [deg]; optional psi_o, T1, T2, T3")
+    p.add_argument("--law", choices=law_names(), help="tension law (default damping)")
+    p.add_argument("--window-start", type=float, metavar="S",
+                   help="start of the evaluation window [s] (default: one period)")
+    p.add_argument("--plot", metavar="FILE.png", help="overlay of measured and simulated")
+
+
+def _laws_list(text: str) -> list[str]:
+    from cditm.config import unknown_name_message
+    from cditm.errors import ConfigError
+
+    laws = [w.strip() for w in text.split(",")]
+    if not text.strip() or any(not w for w in laws):
+        raise ConfigError(f"--laws {text!r}: give a comma-separated list of laws")
+    for law in laws:
+        if law not in law_names():
+            raise ConfigError(unknown_name_message(law, law_names(), what="tension law"))
+    if len(set(laws)) != len(laws):
+        raise ConfigError(f"--laws {text!r}: a law is given twice")
+    return laws
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from cditm.errors import ConfigError
+    from cditm.output import write_netcdf, write_table_csv
+    from cditm.studies.sweep import metrics_table, parse_sweep, run_sweep, sweep_lines
+
+    values = parse_sweep(args.specs)
+    config = load_config(args)
+    run = load_run_settings(args.config).updated(law=args.law, t_end=args.t_end,
+                                                 window_start=args.window_start)
+    laws = _laws_list(args.laws) if args.laws else None
+    if laws and args.law:
+        raise ConfigError("give either --law or --laws, not both")
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers {args.workers}: must be >= 1")
+    out_dir = Path(args.out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ds = run_sweep(values, config, laws=laws, law=run.law, t_end=run.t_end,
+                   workers=args.workers, client=args.scheduler, progress=args.progress,
+                   window_start=run.window_start)
+    header, rows = metrics_table(ds)
+    write_table_csv(out_dir / "sweep.csv", header, rows,
+                    {"cditm_version": __version__, "swept": ds.attrs["swept"],
+                     "laws": ds.attrs["laws"], "t_end_s": run.t_end,
+                     "base_config": json.dumps(config.as_dict())})
+    write_netcdf(ds, out_dir / "sweep.nc")
+    figures = []
+    if not args.no_plot:
+        from cditm.plotting_studies import plot_sweep
+
+        for name in values:
+            xs, lines = sweep_lines(ds, name)
+            unit = PARAMS_BY_NAME[name].unit
+            figures.append(str(plot_sweep(xs, lines, out_dir / f"sweep_{name}.png",
+                                          f"{name} [{unit}]", title=f"cditm sweep of {name}")))
+    bad = int((ds["status"].values != 0).sum())
+    if args.json:
+        print_json({"header": header, "rows": [[_jsonable(v) for v in r] for r in rows],
+                     "files": [str(out_dir / "sweep.csv"), str(out_dir / "sweep.nc"), *figures]})
+    else:
+        print(f"cditm sweep: {len(rows)} cases ({', '.join(values)}), law(s) "
+              f"{ds.attrs['laws']}, {run.t_end:g} s each, {ds.attrs['wall_time_s']:.2f} s wall")
+        cols = [c for c in header if c in values or c == "law"] + [
+            "psi_i_max", "psi_i_range", "psi_o_max", "psi_o_range", "status"]
+        print("  ".join(f"{c:>12}" for c in cols))
+        for r in rows:
+            print("  ".join(f"{_cell(r[header.index(c)]):>12}" for c in cols))
+        print(f"wrote {out_dir / 'sweep.csv'}, {out_dir / 'sweep.nc'}"
+              + (f" and {len(figures)} figure(s)" if figures else ""))
+    if bad:
+        print(f"cditm: warning: {bad} case(s) did not finish; see 'message'", file=sys.stderr)
+        return EXIT_STOPPED
+    return 0
+
+
+def _cell(v: Any) -> str:
+    return f"{v:.4f}" if isinstance(v, float) else str(v)
+
+
+def _jsonable(v: Any) -> Any:
+    import math
+
+    return None if isinstance(v, float) and not math.isfinite(v) else v
+
+
+def cmd_paper(args: argparse.Namespace) -> int:
+    import time
+
+    from cditm.errors import ConfigError
+    from cditm.studies.report import write_paper_report
+
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers {args.workers}: must be >= 1")
+    started = time.perf_counter()
+    run, info = write_paper_report(args.out, workers=args.workers)
+    verdicts = [{"figure": r.study.figure, "study": r.study.title, "verdict": r.verdict}
+                for r in run.studies]
+    verdicts += [{"figure": "Figs. 21-22", "study": "peak reduction > 76 %",
+                  "verdict": run.reduction["verdict"]},
+                 {"figure": "Figs. 21-22", "study": "swing period grows",
+                  "verdict": run.period["verdict"]},
+                 {"figure": "Figs. 19-20", "study": "tension II in 7.94-13.94 N",
+                  "verdict": run.tension["verdict"]},
+                 {"figure": "Figs. 23-24", "study": "sea states 4 and 6",
+                  "verdict": run.sea.get("verdict", "not available in this build")}]
+    if args.json:
+        print_json({"verdicts": verdicts, "stats": run.stats, **info})
+        return 0
+    for v in verdicts:
+        print(f"{v['figure']:<12} {v['study']:<36} {v['verdict']}")
+    print(f"{run.stats['cases']} cases, {run.stats['simulated_s']:g} s simulated, "
+          f"{time.perf_counter() - started:.2f} s; report: {info['report'][0]}, "
+          f"{info['report'][1]}")
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from cditm.studies.compare import compare
+
+    config = load_config(args)
+    run = load_run_settings(args.config).updated(t_end=args.t_end)
+    laws = _laws_list(args.laws)
+    for opt in ("plot", "plot_reduction"):
+        if getattr(args, opt):
+            from cditm.plotting import check_figure_path
+
+            check_figure_path(getattr(args, opt), f"--{opt.replace('_', '-')}")
+    comp, rows = compare(config, laws, t_end=run.t_end, window_start=run.window_start)
+    if args.plot:
+        from cditm.plotting_studies import plot_comparison
+
+        plot_comparison(comp.t, comp.series, args.plot, comp.window,
+                        f"cditm compare: {', '.join(comp.metrics)}")
+    if args.plot_reduction:
+        from cditm.plotting_studies import plot_reduction
+
+        plot_reduction(rows, args.plot_reduction, "reduction = 1 - with/without (law none)")
+    if args.json:
+        print_json({"metrics": {law: {k: _jsonable(v) for k, v in m.items()}
+                                 for law, m in comp.metrics.items()},
+                     "reduction": rows, "window_s": list(comp.window)})
+        return 0
+    print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame psi_i "
+          "[deg]; last column: the inertial range")
+    print(f"{'law':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
+    for law, m in comp.metrics.items():
+        print(f"{law:<10}{m['psi_i_max']:9.3f}{m['psi_i_min']:9.3f}{m['psi_i_range']:9.3f}"
+              f"{m['psi_i_rms']:9.3f}{m['psi_i_inertial_range']:16.3f}")
+    print("reduction vs none (1 - with/without):")
+    for row in rows:
+        print(f"  {row['law']:<10}" + "  ".join(f"{k} {100 * v:6.1f} %" for k, v in row.items()
+                                                if k != "law"))
+    return 0
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from cditm.simulate import simulate
+    from cditm.studies.rigdata import read_measured_csv
+    from cditm.studies.validate import validate
+
+    config = load_config(args)
+    if args.plot:
+        from cditm.plotting import check_figure_path
+
+        check_figure_path(args.plot)
+    measured = read_measured_csv(args.measured)
+    run = load_run_settings(args.config).updated(law=args.law, window_start=args.window_start)
+    t_end = float(measured["t"][-1])
+    result = simulate(config, law=run.law, t_end=t_end, window_start=run.window_start
+                      if run.window_start is None or run.window_start <= t_end else t_end)
+    out = validate(measured, result)
+    if args.plot:
+        from cditm.plotting_studies import plot_validation
+
+        lag = out["signals"]["psi_i"]["lag_s"]
+        plot_validation(measured["t"], measured["psi_i"], result.t, result["psi_i"], args.plot,
+                        lag, f"cditm validate: {args.measured}")
+    if args.json:
+        print_json({"measured": args.measured, "law": run.law,
+                     **{k: v for k, v in out.items()}} | {
+            "signals": {n: {k: _jsonable(v) for k, v in m.items()}
+                        for n, m in out["signals"].items()}})
+        return 0
+    w0, w1 = out["window_s"]
+    print(f"cditm validate: {args.measured} against law {run.law}, window {w0:g}-{w1:g} s")
+    print(f"{'signal':<8}{'mean |dev|':>12}{'/ range':>9}{'RMS err':>10}{'lag [s]':>9}"
+          f"{'|dev| lag removed':>19}")
+    for name, m in out["signals"].items():
+        print(f"{name:<8}{m['mean_abs_deviation']:12.4f}{100 * m['ratio_to_measured_range']:8.1f}%"
+              f"{m['rms_error']:10.4f}{m['lag_s']:9.3f}{m['mean_abs_deviation_lag_removed']:19.4f}")
+    print("paper (Section V): 1.72 deg / 24.2 % at 8 deg roll, 0.32 deg / 10.9 % at 4 deg roll")
+    return 0
+
+
+COMMANDS = {"sweep": cmd_sweep, "paper": cmd_paper, "compare": cmd_compare,
+            "validate": cmd_validate}
