@@ -65,7 +65,13 @@ def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
                  f"{result.excitation.get('label', result.excitation.get('excitation'))}")
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
+    return save_figure(fig, path, dpi=120)
+
+
+def save_figure(fig: Any, path: str | Path, dpi: int = 120, option: str = "--plot") -> Path:
+    """Write ``fig`` to ``path`` (format from the extension) atomically, then close it."""
+    path = check_figure_path(path, option)
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=path.suffix.lstrip(".").lower(), dpi=120)
-    plt.close(fig)
+        fig.savefig(tmp, format=path.suffix.lstrip(".").lower(), dpi=dpi)
+    _pyplot().close(fig)
     return path

@@ -1,7 +1,7 @@
 """Figures of the studies (sweeps, paper studies, comparisons, validation).
 
-With :mod:`cditm.plotting`, the only modules that import matplotlib (Agg backend). Every
-figure is written atomically.
+matplotlib comes through :mod:`cditm.plotting`, the only module that imports it (Agg
+backend). Every figure is written atomically.
 """
 
 from __future__ import annotations
@@ -12,18 +12,13 @@ from typing import Any
 
 import numpy as np
 
-from cditm.output import atomic_path
-from cditm.plotting import _pyplot, check_figure_path
+from cditm.plotting import _pyplot, save_figure
 
 SWING_LABELS = {"psi_i": "in-plane swing psi_i", "psi_o": "out-of-plane swing psi_o"}
 
 
 def _save(fig: Any, path: str | Path, dpi: int = 90) -> Path:
-    path = check_figure_path(path, option="figure")
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=path.suffix.lstrip(".").lower(), dpi=dpi)
-    _pyplot().close(fig)
-    return path
+    return save_figure(fig, path, dpi=dpi, option="figure")
 
 
 def plot_sweep(x: Sequence[float], lines: Sequence[tuple[str, dict[str, Any]]],
