@@ -170,9 +170,13 @@ def test_statics_with_overrides(capsys):
     rc, out, _ = run(capsys, "statics", "--json", "--set", "delta1=24")
     assert rc == 0
     assert json.loads(out)["delta2"] == pytest.approx(6.56, abs=0.01)
-    rc, out, _ = run(capsys, "statics", "--json", "--set", "F2s=12")
+    rc, out, err = run(capsys, "statics", "--json", "--set", "F2s=12", "--set", "F3s=12")
     d = json.loads(out)
     assert d["F2s"] == 12.0 and "F2s" not in d["derived"]
+    rc, out, err = run(capsys, "statics", "--set", "F2s=12", "--set", "F3s=12")
+    assert rc == 0 and "do not balance the payload at rest" in err
+    rc, out, err = run(capsys, "statics", "--set", "F2s=12")
+    assert rc == 2 and "set both F2s and F3s or neither" in err and err.count("\n") == 1
 
 
 # --------------------------------------------------------------------------- simulate summary

@@ -567,15 +567,24 @@ def test_statics_thresholds_scale_with_delta1():
 
 
 def test_statics_keeps_explicit_values():
-    st_ = solve_statics(Config(F2s=12.0, delta3=2.5))
-    assert st_.F_s[1] == 12.0
+    st_ = solve_statics(Config(F2s=12.0, F3s=12.0, delta3=2.5))
+    assert st_.F_s[1] == 12.0 and st_.F_s[2] == 12.0
     assert st_.delta[2] == 2.5
-    assert st_.F_s[2] == pytest.approx(10.94, abs=0.01)
     assert st_.delta[1] == pytest.approx(11.0 * 12.0 / 40.0)
     assert "F2s" not in st_.derived and "delta3" not in st_.derived
-    assert "F3s" in st_.derived and "delta2" in st_.derived
-    # hand-set tensions leave an unbalanced horizontal force
+    assert "delta2" in st_.derived
+    # hand-set tensions leave an unbalanced horizontal force, and say so
     assert np.linalg.norm(st_.residual[:2]) > 0.1
+    assert "do not balance the payload at rest" in st_.balance_warning()
+    assert solve_statics(Config()).balance_warning() is None
+
+
+def test_statics_rejects_one_of_f2s_f3s_and_zero_length_taglines():
+    with pytest.raises(StaticsError, match="set both F2s and F3s or neither"):
+        solve_statics(Config(F2s=12.0))
+    # beta1 = 135 deg with L_EF = 1.2 m puts anchor F on the payload at rest
+    with pytest.raises(StaticsError, match="tagline I has zero length"):
+        solve_statics(Config(beta1=135.0, L_EF=1.2))
 
 
 def test_statics_both_explicit():

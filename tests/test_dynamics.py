@@ -164,3 +164,20 @@ def test_payload_stays_on_the_hoist_sphere():
     np.testing.assert_allclose(
         p - d, c.L_PD * swing_unit_vector(*np.radians([r["psi_i_inertial"],
                                                         r["psi_o_inertial"]])), atol=1e-12)
+
+
+def test_a_hoist_that_would_have_to_push_is_reported():
+    """A violent 1-s roll throws the payload up faster than gravity: the hoist would push."""
+    r = cditm.simulate(Config(theta1y_amp=20.0, period=1.0), law="none", t_end=3.0)
+    assert r["hoist_tension"].min() < 0.0
+    lines = [w for w in r.tension_warnings() if w.startswith("hoist cable")]
+    assert len(lines) == 1 and "not physical" in lines[0]
+    calm = cditm.simulate(Config(), law="none", t_end=3.0)
+    assert not [w for w in calm.tension_warnings() if w.startswith("hoist cable")]
+
+
+def test_reduction_of_a_zero_baseline_is_nan():
+    from cditm.metrics import reduction
+
+    assert math.isnan(reduction(1.0, 0.0))
+    assert reduction(1.0, 4.0) == 0.75

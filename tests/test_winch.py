@@ -218,3 +218,29 @@ def test_winch_outputs_have_units_and_reach_csv(tmp_path):
 def test_ideal_laws_have_no_winch_outputs():
     r = cditm.simulate(law="damping", t_end=1.0)
     assert "q1" not in r.data and "winch" not in r.summary()
+
+
+def test_deadband_default_step_converges_at_first_order_and_stays_close():
+    """The valve's switch at the band edge makes RK4 first order; the default step (2 ms) is
+    within 0.25 deg of a converged run, and halving the step shrinks the error."""
+    c = Config(theta1x_amp=6.0, theta1y_amp=0.0)
+    ref = cditm.simulate(c, law="winch-deadband", t_end=12.0, dt=1e-4)
+
+    def err(dt):
+        r = cditm.simulate(c, law="winch-deadband", t_end=12.0, dt=dt)
+        return max(float(np.max(np.abs(r[n] - ref[n]))) for n in ("psi_i", "psi_o"))
+
+    default = cditm.simulate(c, law="winch-deadband", t_end=12.0)
+    assert default.solver["dt"] == pytest.approx(0.002)
+    e_default, e_half, e_quarter = err(0.002), err(0.001), err(0.0005)
+    assert e_default < 0.25
+    assert e_default > e_half > e_quarter
+
+
+def test_winch_starts_at_its_pre_tension_from_any_pose():
+    """The winch angles start where eq. 23 gives F_ks for the actual pose at t = 0."""
+    for kw in ({"psi_i0": 10.0}, {"psi_o0": 20.0, "theta1y_amp": 0.0}):
+        r = cditm.simulate(Config(**kw), law="winch-tracking", t_end=1.0)
+        np.testing.assert_allclose([r["T1"][0], r["T2"][0], r["T3"][0]], r.statics.F_s,
+                                   rtol=1e-9)
+        assert r["hoist_tension"].min() > 0.0

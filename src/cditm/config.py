@@ -90,7 +90,7 @@ def _pos(name: str, default: float, unit: str, section: str, meaning: str) -> Pa
 PARAMS: tuple[ParamSpec, ...] = (
     # geometry of crane and CDITM (Table 1, Fig. 2)
     _pos("L_PD", 1.20, "m", "geometry", "hoist cable length, jib tip D to payload P"),
-    _pos("L_O2D", 1.20, "m", "geometry", "crane base O2 to hoist sheave D along the main jib"),
+    _pos("L_O2D", 1.20, "m", "geometry", "O2 to hoist sheave D along the jib (model.md: = L_O2E)"),
     _pos("L_O2E", 1.20, "m", "geometry", "crane base O2 to knuckle jib I root E along the jib"),
     _pos("L_EF", 0.50, "m", "geometry", "length of anti-swing knuckle jib I (E to F)"),
     ParamSpec("L_O2H", 0.32, "m", "geometry", "crane base O2 to knuckle jib II/III root H", lo=0.0),
@@ -123,8 +123,8 @@ PARAMS: tuple[ParamSpec, ...] = (
               "tension threshold of tagline II (delta1 * F2s / F1s unless set)", lo=0.0),
     ParamSpec("delta3", None, "N", "tension",
               "tension threshold of tagline III (delta1 * F3s / F1s unless set)", lo=0.0),
-    ParamSpec("c_damp", 2000.0, "N s/m", "tension", "damping gain of the eq. 24 tension law",
-              lo=0.0),
+    ParamSpec("c_damp", 2000.0, "N s/m", "tension",
+              "damping gain of the eq. 24 law, all three taglines", lo=0.0),
     # winch-driven taglines (eqs. 22-23; laws winch, winch-deadband, winch-tracking). Not in
     # the paper: assumed values for the lab rig (1.2 m jib, 25 kg payload, 8-51 N tensions),
     # the same winch and rope on all three taglines (README, "Winch-driven taglines").

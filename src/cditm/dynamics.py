@@ -178,7 +178,7 @@ def rhs_core(y, base, row, p, code, dy, obs):  # pragma: no cover - compiled
     ----------
     y : ndarray
         State (inertial swing [rad], rates [rad/s], law states).
-    base : ndarray, shape (n, 27)
+    base : ndarray, shape (n, 42)
         Packed base motion (:data:`cditm.kinematics.BASE_WIDTH` layout), inertial frame.
     row : int
         Row of ``base`` at the evaluation time.

@@ -51,8 +51,8 @@ class TensionLaw(Protocol):
         """Law-specific parameters appended to the kernel vector."""
         ...
 
-    def initial_states(self, statics: Statics | None) -> np.ndarray:
-        """Initial values of the law's own states."""
+    def initial_states(self, statics: Statics | None, lengths0: np.ndarray) -> np.ndarray:
+        """Initial values of the law's own states, given the tagline lengths at t = 0 [m]."""
         ...
 
     def describe(self) -> dict[str, float | str]:
@@ -75,7 +75,7 @@ class _IdealLaw:
     def law_parameters(self) -> np.ndarray:
         return np.zeros(0)
 
-    def initial_states(self, statics: Statics | None) -> np.ndarray:
+    def initial_states(self, statics: Statics | None, lengths0: np.ndarray) -> np.ndarray:
         return np.zeros(0)
 
     def describe(self) -> dict[str, float | str]:

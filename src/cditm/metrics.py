@@ -31,8 +31,8 @@ def extremes(x: np.ndarray) -> dict[str, float]:
 
 
 def reduction(with_cditm: float, without: float) -> float:
-    """Fractional reduction ``1 - with / without`` (model.md section 6)."""
-    return 1.0 - with_cditm / without
+    """Fractional reduction ``1 - with / without`` (model.md section 6); NaN if ``without`` is 0."""
+    return 1.0 - with_cditm / without if without != 0.0 else float("nan")
 
 
 def time_where(t: np.ndarray, flag: np.ndarray) -> float:

@@ -40,7 +40,7 @@ VARIABLES: dict[str, tuple[str, str]] = {
     # written only when the excitation has them (irregular or recorded motion):
     "theta1z": ("deg", "ship yaw"),
     "sway": ("m", "ship origin translation along x0"),
-    "surge": ("m", "ship origin translation along y0 (the ship's long axis)"),
+    "surge": ("m", "ship origin translation along y0 (the ship's long axis at zero yaw)"),
     "heave": ("m", "ship origin translation along z0 (up)"),
 }
 SWING = ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial")
@@ -118,16 +118,28 @@ class SimulationResult:
         return self.status == 0
 
     def tension_warnings(self) -> list[str]:
-        """One line per tagline whose law demanded a negative (pushing) tension.
+        """Lines on tensions the model cannot deliver: never silent.
 
-        For the winch laws a negative demand is a slack rope: one line per tagline that went
-        slack, from the interpolated slack events.
+        Pre-tensions set by hand that do not balance the payload at rest; a hoist that would
+        have to push; one line per tagline whose law demanded a negative (pushing) tension, or,
+        for the winch laws, per tagline that went slack (from the interpolated slack events).
         """
+        lines = []
+        if self.statics is not None and self.statics.balance_warning():
+            lines.append(self.statics.balance_warning())
+        hoist = self.data["hoist_tension"]
+        if hoist.size and hoist.min() < 0.0:
+            k = int(np.argmin(hoist))
+            first = float(self.t[np.argmax(hoist < 0.0)])
+            lines.append(
+                f"hoist cable: the motion needs a pushing hoist from t={first:.3g} s (tension "
+                f"down to {hoist[k]:.4g} N at t={self.t[k]:.3g} s); an inextensible cable "
+                f"cannot push, so the results from then on are not physical"
+            )
         if self.law_report:
             from cditm.winch import slack_warnings
 
-            return slack_warnings(self.law_report)
-        lines = []
+            return lines + slack_warnings(self.law_report)
         for k in range(3):
             spans = metrics.intervals(self.t, self.tension_demand[:, k] < 0.0)
             if spans:

@@ -13,7 +13,13 @@ from cditm.config import Config
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation, RegularMotion
 from cditm.frames import crane_geometry
-from cditm.kinematics import swing_angles, swing_unit_vector
+from cditm.kinematics import (
+    BASE_ANCHORS,
+    BASE_D,
+    packed_base_rows,
+    swing_angles,
+    swing_unit_vector,
+)
 from cditm.laws import TensionLaw, law_statics, make_law, pack_parameters
 from cditm.results import VARIABLES, SimulationResult
 from cditm.solvers import SCIPY_METHODS, Problem, Trajectory, solve_rk4, solve_scipy
@@ -23,14 +29,18 @@ METHODS = ("rk4", *SCIPY_METHODS)
 DEFAULT_PSI_O_LIMIT_DEG = 85.0
 
 
-def initial_state(config: Config, law: TensionLaw, statics: Any) -> np.ndarray:
+def initial_state(config: Config, law: TensionLaw, statics: Any, base0: np.ndarray) -> np.ndarray:
     """Initial inertial swing [rad, rad/s] from the configuration, then the law's states.
 
     By default the payload hangs plumb below the jib tip and moves with it (model.md
-    section 6).
+    section 6). The law's states start from the tagline lengths at t = 0 [m], computed from
+    ``base0``, the packed base motion at t = 0 (a winch starts holding its pre-tension there).
     """
-    swing = [config.rad(n) for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")]
-    return np.concatenate([swing, law.initial_states(statics)])
+    swing = np.array([config.rad(n) for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")])
+    payload = base0[BASE_D] + config.L_PD * swing_unit_vector(swing[0], swing[1])
+    anchors = base0[BASE_ANCHORS].reshape(3, 3)
+    lengths0 = np.linalg.norm(anchors - payload, axis=1)
+    return np.concatenate([swing, law.initial_states(statics, lengths0)])
 
 
 def build_problem(
@@ -47,12 +57,14 @@ def build_problem(
     if not 0.0 < psi_o_limit_deg < 90.0:
         raise ConfigError(f"psi_o_limit={psi_o_limit_deg!r} deg must be in (0, 90) deg")
     statics = law_statics(config, law)
+    geometry = crane_geometry(config)
+    base0 = packed_base_rows(geometry, excitation.sample(np.zeros(1)))[0]
     problem = Problem(
-        geometry=crane_geometry(config),
+        geometry=geometry,
         excitation=excitation,
         params=pack_parameters(config, statics, law),
         code=law.code,
-        y0=initial_state(config, law, statics),
+        y0=initial_state(config, law, statics, base0),
         t_end=float(t_end),
         sample_dt=float(sample_dt),
         psi_o_limit=math.radians(psi_o_limit_deg),

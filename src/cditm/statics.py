@@ -49,6 +49,15 @@ class Statics:
     residual: np.ndarray
     derived: tuple[str, ...]
 
+    def balance_warning(self, tol: float = 1e-9) -> str | None:
+        """A line saying the payload is out of balance at rest (pre-tensions set by hand)."""
+        net = float(np.linalg.norm(self.residual))
+        if net <= tol * max(1.0, self.hoist_tension):
+            return None
+        return (f"the set pre-tensions do not balance the payload at rest: net force "
+                f"{net:.4g} N ({', '.join(f'{v:.4g}' for v in self.residual)} N); it starts "
+                f"swinging even without ship motion")
+
     def as_dict(self) -> dict[str, float]:
         """Flat ``{name: value}`` in newtons, as printed by ``cditm statics``."""
         out = {f"F{k + 1}s": float(self.F_s[k]) for k in range(3)}
@@ -69,6 +78,17 @@ def solve_statics(config: Config) -> Statics:
     p = geo.D - np.array([0.0, 0.0, config.L_PD])
     d = geo.anchors - p
     lengths = np.linalg.norm(d, axis=1)
+    for k in range(3):
+        if not lengths[k] > 1e-9 * config.L_PD:
+            raise StaticsError(
+                f"tagline {TAGLINES[k]} has zero length at rest (its anchor sits on the payload; "
+                f"change L_EF, beta1, L_MN, beta2 or L_PD)"
+            )
+    if (config.F2s is None) != (config.F3s is None):
+        raise StaticsError(
+            "set both F2s and F3s or neither: with one of them fixed the other cannot balance "
+            "the payload at rest in both horizontal directions"
+        )
     n = d / lengths[:, None]
     derived = []
     f = np.array([config.F1s, np.nan, np.nan])
@@ -89,7 +109,7 @@ def solve_statics(config: Config) -> Statics:
     if config.F3s is not None:
         f[2] = config.F3s
     for k in (1, 2):
-        if f[k] <= 0.0:
+        if not f[k] > 0.0:
             raise StaticsError(
                 f"infeasible pre-tension: static equilibrium with F1s={config.F1s:g} N gives "
                 f"F{k + 1}s={f[k]:.4g} N <= 0 (tagline {TAGLINES[k]} would have to push to "
@@ -106,7 +126,7 @@ def solve_statics(config: Config) -> Statics:
         delta[k] = value
     weight = config.m_P * config.g
     hoist = weight - float(f @ n[:, 2])
-    if hoist <= 0.0:
+    if not hoist > 0.0:
         raise StaticsError(
             f"infeasible pre-tension: the taglines lift {float(f @ n[:, 2]):.4g} N, more than "
             f"the payload weight m_P*g={weight:.4g} N (the hoist would have to push); lower F1s"

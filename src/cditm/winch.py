@@ -50,6 +50,12 @@ CONTROLS = {"deadband": dyn.LAW_WINCH_DEADBAND, "tracking": dyn.LAW_WINCH_TRACKI
 WINCH_PARAMS = ("winch_r", "winch_J", "winch_c", "k_tagline", "winch_speed_bw",
                 "winch_tension_bw", "winch_v_max", "winch_tau_max")
 STEP_SAFETY = 0.5  # RK4 step <= STEP_SAFETY / fastest rate (stability limit is ~2.8)
+# The dead-band valve switches the speed command at the band edge, a discontinuity that a
+# fixed-step RK4 crosses at first order. Measured against dt = 0.05 ms (Table 1, 30 s): at
+# 3.3 ms the swing is off by up to 0.29 deg and T2 by 3.1 N; at 2 ms by 0.18 deg and 1.7 N;
+# at 1 ms by 0.07 deg and 1.0 N. 2 ms keeps a run within 7x the ideal law's cost; pass a
+# smaller ``dt`` for converged dead-band tensions.
+DEADBAND_MAX_DT = 0.002  # [s]
 
 
 @dataclass(frozen=True)
@@ -86,8 +92,16 @@ class WinchLaw:
         p[dyn.W_ES - dyn.P_LAW:dyn.W_ES - dyn.P_LAW + 3] = self.statics.F_s / c.k_tagline
         return p
 
-    def initial_states(self, statics: Statics | None) -> np.ndarray:
-        return np.zeros(self.n_states)
+    def initial_states(self, statics: Statics | None, lengths0: np.ndarray) -> np.ndarray:
+        """Winch angles that give every tagline its pre-tension at t = 0, at rest.
+
+        Eq. 23 with ``r q0 = L_s - L(0)``: the unstretched length is set for the actual
+        starting pose (an initial swing or a tilted deck), so the run starts with ``F_ks``
+        instead of the rest pose's stretch applied to another length.
+        """
+        y0 = np.zeros(self.n_states)
+        y0[:3] = (self.statics.lengths - lengths0) / self.config.winch_r
+        return y0
 
     def describe(self) -> dict[str, float | str]:
         out: dict[str, float | str] = {"law": self.name, "control": self.control}

@@ -96,6 +96,8 @@ def cmd_statics(args: argparse.Namespace) -> int:
               f"-{hi:.4f} N  length {st.lengths[k]:.4f} m")
     print(f"  hoist tension = {st.hoist_tension:.4f} N "
           f"(payload weight {config.m_P * config.g:.4f} N)")
+    if st.balance_warning():
+        print(f"cditm: warning: {st.balance_warning()}", file=sys.stderr)
     return 0
 
 

@@ -110,7 +110,7 @@ def stop_message(status: int, t_stop: float, state: np.ndarray, limit: float) ->
     if status == dyn.STATUS_PSI_O_LIMIT:
         return (
             f"stopped at t={t_stop:.4g} s: inertial out-of-plane swing psi_o reached "
-            f"{math.degrees(state[1]):.2f} deg, beyond the +-{math.degrees(limit):.0f} deg limit "
+            f"{math.degrees(state[1]):.2f} deg, beyond the +-{math.degrees(limit):g} deg limit "
             f"where the swing coordinates become singular"
         )
     return "finished"

@@ -98,9 +98,11 @@ def default_dt(sample_dt: float, params: np.ndarray, code: int) -> float:
     if code == dyn.LAW_DAMPING and params[dyn.P_C] > 0:
         dt_max = min(dt_max, params[dyn.P_M] / params[dyn.P_C])
     elif code >= dyn.LAW_WINCH_DEADBAND:
-        from cditm.winch import STEP_SAFETY, fastest_rate
+        from cditm.winch import DEADBAND_MAX_DT, STEP_SAFETY, fastest_rate
 
         dt_max = min(dt_max, STEP_SAFETY / fastest_rate(params, code))
+        if code == dyn.LAW_WINCH_DEADBAND:
+            dt_max = min(dt_max, DEADBAND_MAX_DT)
     return sample_dt / math.ceil(sample_dt / dt_max - 1e-9)
 
 
