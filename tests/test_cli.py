@@ -425,9 +425,10 @@ def test_failed_netcdf_write_leaves_no_file(capsys, tmp_path, monkeypatch, exist
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", broken)
-    with pytest.raises(OSError, match="No space left"):
-        main(["simulate", "--t-end", "1", "--out", str(target)])
-    capsys.readouterr()
+    # a one-line error, no traceback
+    assert main(["simulate", "--t-end", "1", "--out", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert "No space left" in err and err.count("\n") == 1
     if existed:
         assert target.read_bytes() == b"previous contents"
     else:
@@ -447,9 +448,10 @@ def test_failed_csv_write_leaves_no_file(capsys, tmp_path, monkeypatch, existed)
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(np, "savetxt", broken)
-    with pytest.raises(OSError, match="No space left"):
-        main(["simulate", "--t-end", "1", "--out", str(target)])
-    capsys.readouterr()
+    # a one-line error, no traceback
+    assert main(["simulate", "--t-end", "1", "--out", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert "No space left" in err and err.count("\n") == 1
     if existed:
         assert target.read_text(encoding="utf-8") == "previous\n"
     else:
@@ -482,9 +484,9 @@ def test_failed_figure_write_leaves_no_file(capsys, tmp_path, monkeypatch):
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", broken)
-    with pytest.raises(OSError):
-        main(["simulate", "--t-end", "1", "--plot", str(target)])
-    capsys.readouterr()
+    assert main(["simulate", "--t-end", "1", "--plot", str(target)]) == 2
+    err = capsys.readouterr().err
+    assert "No space left" in err and err.count("\n") == 1
     assert list(tmp_path.iterdir()) == []
 
 

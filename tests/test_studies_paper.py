@@ -180,3 +180,101 @@ def test_report_files_and_footer(report):
 def test_paper_is_fast_enough(report):
     _, info, _, _ = report
     assert info["total_s"] < 15.0
+
+
+# ---------------------------------------------------------------- report text and HTML
+
+
+def test_markdown_table_to_html_drops_separator_rows(tmp_path):
+    from cditm.studies.report import markdown_to_html
+
+    md = ("| a | b | c |\n|---|:--:|---:|\n| 1 | -0.5 % | x |\n\n"
+          "| p | q |\n| --- | --- |\n| 2 | 3 |\n")
+    page = markdown_to_html(md, tmp_path, "t")
+    assert page.count("<table>") == 2 and page.count("<th>") == 5
+    assert not re.search(r"<td[^>]*>\s*:?-+:?\s*</td>", page)
+    assert "<td class='n'>-0.5 %</td>" in page and "<td>x</td>" in page
+
+
+def test_report_html_tables_have_headers_and_no_separator_rows(report):
+    _, _, md, out = report
+    page = (out / "report.html").read_text(encoding="utf-8")
+    tables = re.findall(r"<table>(.*?)</table>", page, flags=re.S)
+    separators = [ln for ln in md.splitlines() if ln.startswith("|---|")]
+    assert len(tables) == len(separators)  # one per Markdown table (its separator row)
+    for t in tables:
+        assert t.startswith("<tr><th>")
+        assert not re.search(r"<td[^>]*>\s*:?-+:?\s*</td>", t)
+
+
+def test_report_title_does_not_claim_reproduction(report):
+    _, _, md, out = report
+    page = (out / "report.html").read_text(encoding="utf-8")
+    title = re.search(r"<title>(.*?)</title>", page).group(1)
+    h1 = md.splitlines()[0]
+    assert h1.startswith("# ") and "reproducing" in h1
+    for text in (title, h1):
+        assert "reproduced" not in text
+
+
+def test_no_negative_zero_in_report(report):
+    from cditm.studies.report import _f, _fmt, _pct
+
+    assert _f(-3.6e-18) == "0.000" and _f(-0.0004) == "0.000" and _f(-0.0006) == "-0.001"
+    assert _pct(-1e-5) == "0.0 %" and _fmt(-1e-9, "+.3f") == "+0.000"
+    _, _, md, _ = report
+    assert not re.search(r"-0\.0+(?!\d)", md)
+
+
+def test_tension_inside_says_when_it_relies_on_the_rounding(report):
+    from cditm.studies.report import _inside_text
+
+    assert _inside_text({"inside": True, "T2_min": 7.95, "T2_max": 13.9}, 7.94, 13.94,
+                        0.02) == "yes"
+    assert _inside_text({"inside": False, "T2_min": 7.0, "T2_max": 13.9}, 7.94, 13.94,
+                        0.02) == "no"
+    assert "rounding" in _inside_text({"inside": True, "T2_min": 7.93, "T2_max": 13.9}, 7.94,
+                                      13.94, 0.02)
+    run, _, md, _ = report
+    lo, hi = run.tension["band"]
+    for row, t in zip(_table(_section(md, "### Tension of tagline II")), run.tension["rows"],
+                      strict=True):
+        strict = t["T2_min"] >= lo and t["T2_max"] <= hi
+        if strict:
+            assert row[3] == "yes"
+        elif t["inside"]:
+            assert row[3].startswith("yes (within the ±") and "rounding" in row[3]
+        else:
+            assert row[3] == "no"
+
+
+def _check_sea_text(sea, block):
+    assert "one random seed" in block and f"({sea['seed']})" in block
+    assert "indicative, not statistically meaningful" in block
+    computed = next(ln for ln in block.splitlines() if ln.startswith("- Computed"))
+    for row in sea["rows"]:
+        assert (f"sea state {row['state']}: range {100 * row['reduction_range']:.1f} %, "
+                f"RMS {100 * row['reduction_rms']:.1f} %").replace("-0.0 ", "0.0 ") in computed
+    for s, comp in sea["comparisons"].items():
+        w0, w1 = comp.window
+        assert f"{(w1 - w0) / w0:.1f} Tp (Tp = {w0:g} s) at sea state {s}" in block
+
+
+def test_sea_section_states_its_caveat_and_the_computed_reductions():
+    from cditm.excitation import RegularMotion
+    from cditm.studies.report import _sea_section
+
+    def factory(state, seed):
+        return RegularMotion(0.0, np.radians(state), 6.0)
+
+    sea = P.sea_state_comparison(factory, states=(4, 6), seed=7, t_end=12.0, workers=1)
+    block = "\n".join(_sea_section(sea, {"sea_4": "a.png", "sea_6": "b.png"}))
+    _check_sea_text(sea, block)
+    assert "one 12-s realisation" in block and "1.0 Tp (Tp = 6 s)" in block
+
+
+def test_report_sea_section(report):
+    run, _, md, _ = report
+    if not run.sea.get("available"):
+        pytest.skip("irregular sea states not available")
+    _check_sea_text(run.sea, _section(md, "### Sea states 4 and 6"))

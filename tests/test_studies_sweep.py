@@ -209,3 +209,101 @@ def test_validate_cli(tmp_path, capsys):
     assert main(["validate", "--measured", str(bad)]) == 2
     err = capsys.readouterr().err
     assert "missing column(s) psi_i" in err and err.count("\n") == 1
+
+
+# ---------------------------------------------------------------- figures
+
+
+@pytest.fixture
+def captured(monkeypatch):
+    """The figures the study plots make, drawn but not written."""
+    from cditm import plotting_studies as ps
+
+    figs = []
+
+    def keep(fig, path, dpi=90):
+        fig.canvas.draw()
+        figs.append(fig)
+        return Path(path)
+
+    monkeypatch.setattr(ps, "_save", keep)
+    yield figs
+    from cditm.plotting import _pyplot
+
+    for fig in figs:
+        _pyplot().close(fig)
+
+
+def _overlaps(a, b) -> bool:
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+def _sweep_lines(n, noise=0.0):
+    x = np.arange(5.0)
+    lines = []
+    for k in range(n):
+        m = {f"{sw}_{q}": (1 + k) * (1 + x) for sw in ("psi_i",) for q in ("max", "range")}
+        m |= {f"psi_o_{q}": noise * (-1) ** np.arange(5) for q in ("max", "range")}
+        lines.append((f"delta1={k}", m))
+    return x, lines
+
+
+def test_sweep_figure_with_many_lines_has_a_colorbar_not_a_huge_legend(captured, tmp_path):
+    from cditm.plotting_studies import MAX_LEGEND_LINES, plot_sweep
+
+    x, lines = _sweep_lines(60)
+    plot_sweep(x, lines, tmp_path / "s.png", "F1s [N]")
+    (fig,) = captured
+    assert not fig.legends and all(ax.get_legend() is None for ax in fig.axes)
+    assert len(fig.axes) == 5  # 2 x 2 panels and the colorbar
+    cbar = fig.axes[-1]
+    labels = [t.get_text() for t in cbar.get_yticklabels()]
+    assert 2 <= len(labels) <= MAX_LEGEND_LINES + 1
+    assert labels[0] == "delta1=0" and labels[-1] == "delta1=59"
+    assert "60 lines" in cbar.get_ylabel()
+
+
+def test_sweep_figure_with_few_lines_keeps_the_legend_off_the_axes(captured, tmp_path):
+    from cditm.plotting_studies import plot_sweep
+
+    x, lines = _sweep_lines(3)
+    plot_sweep(x, lines, tmp_path / "s.png", "F1s [N]", title="t")
+    (fig,) = captured
+    (legend,) = fig.legends
+    assert len(legend.get_texts()) == 3
+    box = legend.get_window_extent()
+    assert not any(_overlaps(box, ax.get_window_extent()) for ax in fig.axes)
+
+
+def test_round_off_swing_is_plotted_as_zero(captured, tmp_path):
+    from cditm.plotting import snap_zero
+    from cditm.plotting_studies import plot_sweep
+
+    y = snap_zero([1e-15, -3e-18, np.nan, 2e-9, -0.5])
+    assert y[0] == 0 and y[1] == 0 and np.isnan(y[2]) and y[3] == 2e-9 and y[4] == -0.5
+    x, lines = _sweep_lines(2, noise=1e-15)
+    plot_sweep(x, lines, tmp_path / "s.png", "F1s [N]")
+    (fig,) = captured
+    for ax in fig.axes[2:4]:  # the psi_o panels
+        for line in ax.get_lines():
+            assert np.all(line.get_ydata() == 0)
+        lo, hi = ax.get_ylim()
+        assert hi - lo > 1e-3  # not an axis scaled to round-off
+
+
+def test_comparison_legends_are_outside_and_name_the_window(captured, tmp_path):
+    from cditm.plotting_studies import plot_comparison
+
+    t = np.linspace(0, 30, 301)
+    series = {law: {"psi_i": a * np.sin(t), "psi_i_inertial": 0.3 * np.sin(t),
+                    "T2": np.full_like(t, 10.0) if law == "with" else np.zeros_like(t)}
+              for law, a in (("without", 10.0), ("with", 8.0))}
+    plot_comparison(t, series, tmp_path / "c.png", (6.0, 30.0), "x", band=(7.94, 13.94))
+    (fig,) = captured
+    panels = [ax for ax in fig.axes if ax.get_legend() is not None]
+    assert len(panels) == 2
+    texts = [t.get_text() for t in panels[0].get_legend().get_texts()]
+    assert "evaluation window 6-30 s" in texts
+    for ax in panels:
+        box = ax.get_legend().get_window_extent()
+        assert not any(_overlaps(box, other.get_window_extent()) for other in fig.axes)

@@ -34,7 +34,7 @@ import numpy as np
 
 from cditm import metrics
 from cditm.config import SPECS, Config, unknown_name_message
-from cditm.errors import CditmError, ConfigError
+from cditm.errors import CditmError, ConfigError, SimulationError
 from cditm.excitation import Excitation
 from cditm.laws import law_names
 from cditm.results import SWING, TENSIONS, VARIABLES
@@ -170,6 +170,20 @@ def run_case(index: int, case: Case, options: dict[str, Any],
     return _Outcome(index, result.status, result.message,
                     _metric_row(result.summary(), result), series,
                     result.t if keep_series else None)
+
+
+def require_complete(ds: Any, what: str) -> None:
+    """Raise if a batch was interrupted, or if one of its cases failed with an error.
+
+    For studies whose conclusions need every case (the paper report, a comparison): an
+    interrupted batch re-raises ``KeyboardInterrupt``; a failed case raises a
+    :class:`~cditm.errors.SimulationError` carrying that case's message.
+    """
+    if ds.attrs.get("interrupted"):
+        raise KeyboardInterrupt
+    failed = np.flatnonzero(ds["status"].values == STATUS_ERROR)
+    if failed.size:
+        raise SimulationError(f"{what}: {ds['message'].values[failed[0]]}")
 
 
 def _coerce(cases: Iterable[Case | Config]) -> list[Case]:
@@ -334,7 +348,10 @@ def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[st
     done = [o for o in outcomes if o is not None]
     # the union over cases, in first-seen order: a law's extra metrics appear even when the
     # first case ran another law
-    metric_names = list(dict.fromkeys(k for o in done for k in o.metrics))
+    # (the fixed swing and tension columns always exist, even when every case failed)
+    fixed = [f"{s}_{k}" for s in SWING for k in ("max", "min", "range", "rms")]
+    fixed += [f"{t}_{k}" for t in (*TENSIONS, "hoist_tension") for k in ("min", "max")]
+    metric_names = list(dict.fromkeys([*fixed, *(k for o in done for k in o.metrics)]))
     data: dict[str, Any] = {}
     for name in metric_names:
         values = np.full(n, np.nan)
@@ -356,10 +373,12 @@ def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[st
         coords[name] = ("case", np.array(values), {"units": unit})
     if keep_series and any(o.series for o in done):
         t_full = max((o.t for o in done if o.t is not None), key=len)
-        for name in next(o.series for o in done if o.series):
+        # the union of series over cases: a batch of several laws keeps each law's own series
+        series_names = dict.fromkeys(k for o in done if o.series for k in o.series)
+        for name in series_names:
             block = np.full((n, t_full.size), np.nan)
             for o in done:
-                if o.series is not None:
+                if o.series is not None and name in o.series:
                     block[o.index, :o.series[name].size] = o.series[name]
             unit, long_name = VARIABLES.get(name, ("", name))
             data[name] = (("case", "t"), block, {"units": unit, "long_name": long_name})
@@ -369,7 +388,7 @@ def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[st
         "title": "cditm batch of simulations",
         "cditm_version": package_version(),
         "options": json.dumps({k: v for k, v in options.items() if k != "excitation"}),
-        "base_configs": json.dumps([c.config.as_dict() for c in items[:1]]),
+        "first_config": json.dumps(items[0].config.as_dict()),
         **info,
     })
     return ds

@@ -34,6 +34,8 @@ def check_output_path(path: str | Path, allowed: tuple[str, ...] = OUTPUT_FORMAT
             f"{option} {str(path)!r}: unsupported output extension {suffix or '(none)'!r}; "
             f"allowed: {', '.join(allowed)}"
         )
+    if path.is_dir():
+        raise ConfigError(f"{option} {str(path)!r} is a folder, not a file")
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise ConfigError(f"{option} {str(path)!r}: folder {str(folder)!r} does not exist")

@@ -5,9 +5,26 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from cditm.output import atomic_path, check_output_path
 
 FIGURE_FORMATS = (".png", ".pdf", ".svg")
+
+#: Swing angles smaller than this [deg] are plotted as exact 0 (round-off, not motion).
+ZERO_ATOL_DEG = 1e-9
+
+
+def snap_zero(values: Any, atol: float = ZERO_ATOL_DEG) -> np.ndarray:
+    """``values`` as a float array with every ``|x| < atol`` set to exactly 0 (NaN kept).
+
+    Round-off of order 1e-16 deg would otherwise make matplotlib scale an axis to it and
+    draw a panel of pure noise.
+    """
+    arr = np.array(values, dtype=float, copy=True)
+    with np.errstate(invalid="ignore"):
+        arr[np.abs(arr) < atol] = 0.0
+    return arr
 
 
 def check_figure_path(path: str | Path, option: str = "--plot") -> Path:
@@ -42,8 +59,9 @@ def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
     fig, (ax_swing, ax_tension) = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True)
     colours = {"psi_i": "tab:blue", "psi_o": "tab:orange"}
     for name, colour in colours.items():
-        ax_swing.plot(t, result[name], color=colour, lw=1.4, label=f"{name} (crane frame)")
-        ax_swing.plot(t, result[f"{name}_inertial"], color=colour, lw=1.0, ls="--",
+        ax_swing.plot(t, snap_zero(result[name]), color=colour, lw=1.4,
+                      label=f"{name} (crane frame)")
+        ax_swing.plot(t, snap_zero(result[f"{name}_inertial"]), color=colour, lw=1.0, ls="--",
                       label=f"{name} (inertial)")
     ax_swing.axvspan(*result.window, color="0.93", zorder=0, label="evaluation window")
     ax_swing.set_ylabel("swing angle [deg]")

@@ -44,6 +44,7 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "heave": ("m", "ship origin translation along z0 (up)"),
 }
 SWING = ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial")
+MIN_WINDOW_SAMPLES = 10
 TENSIONS = ("T1", "T2", "T3")
 
 
@@ -117,6 +118,21 @@ class SimulationResult:
         """Whether the run reached ``t_end``."""
         return self.status == 0
 
+    def window_warnings(self, samples: int) -> list[str]:
+        """A line when the evaluation window holds too few samples for its metrics to mean much.
+
+        Fewer than :data:`MIN_WINDOW_SAMPLES` samples, or a window shorter than one excitation
+        period when the excitation has one.
+        """
+        w0, w1 = self.window
+        period = self.excitation.get("period_s")
+        short = isinstance(period, (int, float)) and w1 - w0 < period
+        if samples >= MIN_WINDOW_SAMPLES and not short:
+            return []
+        return [f"the evaluation window {w0:g}-{w1:g} s holds {samples} sample(s)"
+                + (f", less than one {period:g}-s excitation period" if short else "")
+                + ": its metrics mean little (lengthen t_end or move window_start)"]
+
     def tension_warnings(self) -> list[str]:
         """Lines on tensions the model cannot deliver: never silent.
 
@@ -173,9 +189,9 @@ class SimulationResult:
             out["statics_N"] = self.statics.as_dict()
         if self.law_report:
             out["winch"] = self.law_report
-        out["warnings"] = self.tension_warnings()
+        out["warnings"] = self.window_warnings(int(mask.sum())) + self.tension_warnings()
         out["solver"] = self.solver
-        return _json_ready(out)
+        return json_ready(out)
 
     def attributes(self) -> dict[str, str | float | int]:
         """Global attributes written to every output file."""
@@ -210,12 +226,12 @@ class SimulationResult:
         return ds
 
 
-def _json_ready(value: Any) -> Any:
+def json_ready(value: Any) -> Any:
     """Replace non-finite floats by ``None`` and NumPy scalars by Python ones."""
     if isinstance(value, dict):
-        return {k: _json_ready(v) for k, v in value.items()}
+        return {k: json_ready(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_json_ready(v) for v in value]
+        return [json_ready(v) for v in value]
     if isinstance(value, (np.floating, float)):
         value = float(value)
         return value if math.isfinite(value) else None

@@ -49,6 +49,13 @@ class Statics:
     residual: np.ndarray
     derived: tuple[str, ...]
 
+    def band_warnings(self) -> list[str]:
+        """Lines for taglines whose eq. 24 band reaches below zero (``delta_k > F_ks``)."""
+        return [f"tagline {TAGLINES[k]}: band {self.F_s[k] - self.delta[k]:.4g}-"
+                f"{self.F_s[k] + self.delta[k]:.4g} N reaches below 0 (delta{k + 1} > F{k + 1}s):"
+                f" the law will ask for a push, held at 0 (slack)"
+                for k in range(3) if self.delta[k] > self.F_s[k]]
+
     def balance_warning(self, tol: float = 1e-9) -> str | None:
         """A line saying the payload is out of balance at rest (pre-tensions set by hand)."""
         net = float(np.linalg.norm(self.residual))

@@ -43,8 +43,10 @@ def load_config(args: argparse.Namespace) -> Config:
 
 
 def print_json(data: Any) -> None:
-    """Print ``data`` as indented JSON (no NaN: callers convert them to null)."""
-    print(json.dumps(data, indent=2, allow_nan=False))
+    """Print ``data`` as indented, strict JSON (NaN and infinities become null)."""
+    from cditm.results import json_ready
+
+    print(json.dumps(json_ready(data), indent=2, allow_nan=False))
 
 
 def num(value: float | None) -> str:

@@ -52,9 +52,7 @@ def cmd_size(args: argparse.Namespace) -> int:
     )
     rep = size(config, spec)
     if args.json:
-        from cditm.results import _json_ready
-
-        print_json(_json_ready(rep))
+        print_json(rep)
     else:
         print(format_report(rep))
     if not rep["feasible"]:

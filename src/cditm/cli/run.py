@@ -96,8 +96,9 @@ def cmd_statics(args: argparse.Namespace) -> int:
               f"-{hi:.4f} N  length {st.lengths[k]:.4f} m")
     print(f"  hoist tension = {st.hoist_tension:.4f} N "
           f"(payload weight {config.m_P * config.g:.4f} N)")
-    if st.balance_warning():
-        print(f"cditm: warning: {st.balance_warning()}", file=sys.stderr)
+    for w in [*st.band_warnings(), st.balance_warning()]:
+        if w:
+            print(f"cditm: warning: {w}", file=sys.stderr)
     return 0
 
 
@@ -113,7 +114,7 @@ def _format_summary(s: dict[str, Any], t_end: float) -> str:
     lines = [
         f"cditm {__version__}: law {s['law']['law']}, {s['excitation'].get('label')}, "
         f"t_end {t_end:g} s",
-        f"status: {s['status']} ({s['message']})",
+        f"status: {s['status']}" + ("" if s["message"] == "finished" else f" ({s['message']})"),
         window,
         f"{'swing [deg]':<16}{'max':>10}{'min':>10}{'range':>10}{'rms':>10}",
     ]
@@ -179,8 +180,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print_json(summary)
     else:
         print(_format_summary(summary, run.t_end))
-    for w in summary["warnings"]:
-        print(f"cditm: warning: {w}", file=sys.stderr)
+    if args.json:  # the text summary already lists them
+        for w in summary["warnings"]:
+            print(f"cditm: warning: {w}", file=sys.stderr)
     if not result.success:
         print(f"cditm: simulation {result.message}", file=sys.stderr)
         return EXIT_STOPPED

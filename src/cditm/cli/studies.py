@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
-from cditm import __version__
 from cditm.cli.common import (
     EXIT_STOPPED,
     add_batch_options,
@@ -80,45 +78,31 @@ def _laws_list(text: str) -> list[str]:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
+    from cditm.config import parse_assignment
     from cditm.errors import ConfigError
-    from cditm.output import write_netcdf, write_table_csv
-    from cditm.studies.sweep import metrics_table, parse_sweep, run_sweep, sweep_lines
+    from cditm.studies.sweep import parse_sweep, prepare_out_dir, run_sweep, write_sweep
 
     values = parse_sweep(args.specs)
+    fixed = {parse_assignment(text)[0] for text in args.overrides}
+    both = sorted(fixed & set(values))
+    if both:
+        raise ConfigError(f"{', '.join(both)} is both swept and fixed with --set; give one")
     config = load_config(args)
     run = load_run_settings(args.config).updated(law=args.law, t_end=args.t_end,
                                                  window_start=args.window_start)
     laws = _laws_list(args.laws) if args.laws else None
     if laws and args.law:
         raise ConfigError("give either --law or --laws, not both")
-    if args.workers is not None and args.workers < 1:
-        raise ConfigError(f"--workers {args.workers}: must be >= 1")
-    out_dir = Path(args.out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    out_dir = prepare_out_dir(args.out_dir)
     ds = run_sweep(values, config, laws=laws, law=run.law, t_end=run.t_end,
                    workers=args.workers, client=args.scheduler, progress=args.progress,
-                   window_start=run.window_start)
-    header, rows = metrics_table(ds)
-    write_table_csv(out_dir / "sweep.csv", header, rows,
-                    {"cditm_version": __version__, "swept": ds.attrs["swept"],
-                     "laws": ds.attrs["laws"], "t_end_s": run.t_end,
-                     "base_config": json.dumps(config.as_dict())})
-    write_netcdf(ds, out_dir / "sweep.nc")
-    figures = []
-    if not args.no_plot:
-        from cditm.plotting_studies import plot_sweep
-
-        for name in values:
-            xs, lines = sweep_lines(ds, name)
-            unit = PARAMS_BY_NAME[name].unit
-            figures.append(str(plot_sweep(xs, lines, out_dir / f"sweep_{name}.png",
-                                          f"{name} [{unit}]", title=f"cditm sweep of {name}")))
-    bad = int((ds["status"].values != 0).sum())
+                   window_start=run.window_start, sample_dt=run.sample_dt, dt=run.dt,
+                   method=run.method)
+    header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
+                                      plot=not args.no_plot)
+    status = ds["status"].values
     if args.json:
-        print_json({"header": header, "rows": [[_jsonable(v) for v in r] for r in rows],
-                     "files": [str(out_dir / "sweep.csv"), str(out_dir / "sweep.nc"), *figures]})
+        print_json({"header": header, "rows": rows, "files": files})
     else:
         print(f"cditm sweep: {len(rows)} cases ({', '.join(values)}), law(s) "
               f"{ds.attrs['laws']}, {run.t_end:g} s each, {ds.attrs['wall_time_s']:.2f} s wall")
@@ -127,8 +111,13 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         print("  ".join(f"{c:>12}" for c in cols))
         for r in rows:
             print("  ".join(f"{_cell(r[header.index(c)]):>12}" for c in cols))
-        print(f"wrote {out_dir / 'sweep.csv'}, {out_dir / 'sweep.nc'}"
-              + (f" and {len(figures)} figure(s)" if figures else ""))
+        print(f"wrote {', '.join(files)}")
+    if ds.attrs.get("interrupted"):
+        not_run = int((status == -2).sum())
+        print(f"cditm: warning: interrupted: {not_run} of {status.size} case(s) not run; the "
+              f"files hold the {status.size - not_run} that finished", file=sys.stderr)
+        return EXIT_STOPPED
+    bad = int((status != 0).sum())
     if bad:
         print(f"cditm: warning: {bad} case(s) did not finish; see 'message'", file=sys.stderr)
         return EXIT_STOPPED
@@ -139,32 +128,16 @@ def _cell(v: Any) -> str:
     return f"{v:.4f}" if isinstance(v, float) else str(v)
 
 
-def _jsonable(v: Any) -> Any:
-    import math
-
-    return None if isinstance(v, float) and not math.isfinite(v) else v
-
-
 def cmd_paper(args: argparse.Namespace) -> int:
     import time
 
-    from cditm.errors import ConfigError
     from cditm.studies.report import write_paper_report
+    from cditm.studies.sweep import prepare_out_dir
 
-    if args.workers is not None and args.workers < 1:
-        raise ConfigError(f"--workers {args.workers}: must be >= 1")
+    prepare_out_dir(args.out, "--out")
     started = time.perf_counter()
     run, info = write_paper_report(args.out, workers=args.workers)
-    verdicts = [{"figure": r.study.figure, "study": r.study.title, "verdict": r.verdict}
-                for r in run.studies]
-    verdicts += [{"figure": "Figs. 21-22", "study": "peak reduction > 76 %",
-                  "verdict": run.reduction["verdict"]},
-                 {"figure": "Figs. 21-22", "study": "swing period grows",
-                  "verdict": run.period["verdict"]},
-                 {"figure": "Figs. 19-20", "study": "tension II in 7.94-13.94 N",
-                  "verdict": run.tension["verdict"]},
-                 {"figure": "Figs. 23-24", "study": "sea states 4 and 6",
-                  "verdict": run.sea.get("verdict", "not available in this build")}]
+    verdicts = run.verdicts()
     if args.json:
         print_json({"verdicts": verdicts, "stats": run.stats, **info})
         return 0
@@ -198,9 +171,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
         plot_reduction(rows, args.plot_reduction, "reduction = 1 - with/without (law none)")
     if args.json:
-        print_json({"metrics": {law: {k: _jsonable(v) for k, v in m.items()}
-                                 for law, m in comp.metrics.items()},
-                     "reduction": rows, "window_s": list(comp.window)})
+        print_json({"metrics": comp.metrics, "reduction": rows, "window_s": list(comp.window)})
         return 0
     print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame psi_i "
           "[deg]; last column: the inertial range")
@@ -238,10 +209,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         plot_validation(measured["t"], measured["psi_i"], result.t, result["psi_i"], args.plot,
                         lag, f"cditm validate: {args.measured}")
     if args.json:
-        print_json({"measured": args.measured, "law": run.law,
-                     **{k: v for k, v in out.items()}} | {
-            "signals": {n: {k: _jsonable(v) for k, v in m.items()}
-                        for n, m in out["signals"].items()}})
+        print_json({"measured": args.measured, "law": run.law, **out})
         return 0
     w0, w1 = out["window_s"]
     print(f"cditm validate: {args.measured} against law {run.law}, window {w0:g}-{w1:g} s")

@@ -13,6 +13,10 @@ from cditm.excitation import Excitation
 from cditm.frames import CraneGeometry
 from cditm.kinematics import packed_base_rows
 
+# Results hold about 60 doubles per output sample (states, observations, output variables).
+BYTES_PER_SAMPLE = 60 * 8
+MAX_SAMPLES = 20_000_000  # ~9 GiB of results: beyond this a run would exhaust the machine
+
 
 @dataclass(frozen=True)
 class Problem:
@@ -56,6 +60,13 @@ class Problem:
             raise ConfigError(
                 f"t_end={self.t_end:g} s must be a positive whole multiple of "
                 f"sample_dt={self.sample_dt:g} s"
+            )
+        if n > MAX_SAMPLES:
+            gib = n * BYTES_PER_SAMPLE / 2**30
+            raise ConfigError(
+                f"t_end={self.t_end:g} s at sample_dt={self.sample_dt:g} s gives {n:.3g} output "
+                f"samples (about {gib:.3g} GiB); allowed: at most {MAX_SAMPLES:.0e} (raise "
+                f"sample_dt or shorten t_end)"
             )
         return n
 

@@ -14,6 +14,7 @@ from cditm.config import Config, unknown_name_message
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation
 from cditm.laws import law_names
+from cditm.metrics import reduction
 from cditm.studies.paper import Comparison, compare_laws
 
 REDUCTION_METRICS = ("peak", "range", "rms")
@@ -33,9 +34,9 @@ def reductions(comp: Comparison, baseline: str = "none") -> list[dict[str, Any]]
             continue
         row: dict[str, Any] = {"law": law}
         for swing, tag in (("psi_i", ""), ("psi_i_inertial", " inertial")):
-            row[f"peak{tag}"] = 1.0 - peak(m, swing) / peak(base, swing)
-            row[f"range{tag}"] = 1.0 - m[f"{swing}_range"] / base[f"{swing}_range"]
-            row[f"rms{tag}"] = 1.0 - m[f"{swing}_rms"] / base[f"{swing}_rms"]
+            row[f"peak{tag}"] = reduction(peak(m, swing), peak(base, swing))
+            row[f"range{tag}"] = reduction(m[f"{swing}_range"], base[f"{swing}_range"])
+            row[f"rms{tag}"] = reduction(m[f"{swing}_rms"], base[f"{swing}_rms"])
         rows.append(row)
     return rows
 

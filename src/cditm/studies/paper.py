@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from cditm.batch import Case, simulate_many
+from cditm.batch import Case, require_complete, simulate_many
 from cditm.config import Config
 from cditm.excitation import Excitation
 from cditm.studies.verdict import CheckResult, check, classify_trend, verdict
@@ -319,6 +319,18 @@ class PaperRun:
     sea: dict[str, Any]
     stats: dict[str, float]
 
+    def verdicts(self) -> list[dict[str, str]]:
+        """Figure, study and verdict of every Section IV study and Section V claim."""
+        out = [{"figure": r.study.figure, "study": r.study.title, "verdict": r.verdict}
+               for r in self.studies]
+        titles = {"reduction": "peak reduction > 76 %", "period": "swing period grows",
+                  "tension": "tension II in the paper's band", "sea": "sea states 4 and 6"}
+        for key, title in titles.items():
+            found = getattr(self, key)
+            out.append({"figure": SECTION_V[key]["figure"], "study": title,
+                        "verdict": found.get("verdict", "not available in this build")})
+        return out
+
 
 _SERIES = ("psi_i", "psi_o", "psi_i_inertial", "T1", "T2", "T3", "theta1y")
 
@@ -340,6 +352,7 @@ def compare_laws(excitations: dict[Any, Excitation | None], laws: Sequence[str] 
              for k in keys for law in laws]
     ds = simulate_many(cases, t_end=t_end, workers=workers, progress=progress,
                        keep_series=keep_series, window_start=window_start)
+    require_complete(ds, "comparison")
     out: dict[Any, Comparison] = {}
     i = 0
     for k in keys:
@@ -453,6 +466,7 @@ def search_reduction(regular: dict[float, Comparison], workers: int | None = Non
     cases = search_cases()
     ds = simulate_many(cases, t_end=t_end, workers=workers, progress=progress,
                        keep_series=False)
+    require_complete(ds, "reduction search")
     scores: dict[tuple[float, float, float], list[float]] = {}
     admissible: dict[tuple[float, float, float], bool] = {}
     for i, case in enumerate(cases):
@@ -529,6 +543,7 @@ def run_studies(studies: Sequence[Study] = STUDIES, t_end: float = T_END,
     cases = [c for s in studies for c in s.cases(base)]
     ds = simulate_many(cases, t_end=t_end, workers=workers, progress=progress,
                        keep_series=False)
+    require_complete(ds, "paper study")
     out, i = [], 0
     names = [n for n in ds.data_vars if ds[n].dims == ("case",) and ds[n].dtype.kind == "f"]
     for s in studies:

@@ -19,14 +19,25 @@ from cditm.studies import paper as P
 from cditm.studies.verdict import TAU_MIN, TOL_ABS, TOL_REL
 
 NOT_AVAILABLE = "not available in this build"
+TITLE = "cditm: reproducing the paper's dynamic analysis"
+
+
+def _fmt(v: float, spec: str) -> str:
+    """``format(v, spec)`` without a negative zero: a value that rounds to 0 prints as 0."""
+    text = format(v, spec)
+    try:
+        rounds_to_zero = float(text) == 0.0
+    except ValueError:  # nan, inf
+        return text
+    return format(0.0, spec) if rounds_to_zero else text
 
 
 def _f(v: float, nd: int = 3) -> str:
-    return f"{v:.{nd}f}"
+    return _fmt(v, f".{nd}f")
 
 
 def _pct(v: float) -> str:
-    return f"{100 * v:.1f} %"
+    return f"{_fmt(100 * v, '.1f')} %"
 
 
 def _unit(name: str) -> str:
@@ -66,7 +77,7 @@ def _study_section(r: P.StudyResult, fig: str) -> list[str]:
             "- This model (crane-frame swing, damping law, window 6-30 s):"]
     for c in r.checks:
         out.append(f"  - {c.label}: expected {c.expected}, computed **{c.observed}** "
-                   f"(net change {c.net_change:+.3f} deg"
+                   f"(net change {_fmt(c.net_change, '+.3f')} deg"
                    + (f", minimum at {c.at_min:g}" if c.expected == "interior minimum" else "")
                    + f") -> {'pass' if c.passed else 'fail'}")
     inertial = ", ".join(f"{k} {v}" for k, v in r.inertial_trends.items())
@@ -84,7 +95,7 @@ def _study_section(r: P.StudyResult, fig: str) -> list[str]:
 def render_markdown(run: P.PaperRun, figures: dict[str, str], timing: dict[str, float]) -> str:
     """The report as Markdown (``figures`` maps a key to a figure file name)."""
     lines = [
-        "# cditm: the paper's dynamic analysis, reproduced", "",
+        f"# {TITLE}", "",
         f"cditm {package_version()}. Paper: \"Modeling and Analysis of Offshore Crane Retrofitted "
         "With Cable-Driven Inverted Tetrahedron Mechanism\" (IEEE Access), Sections IV and V. "
         f"Every run starts from the Table 1 defaults, lasts {P.T_END:g} s (as the paper's "
@@ -118,12 +129,18 @@ def render_markdown(run: P.PaperRun, figures: dict[str, str], timing: dict[str, 
     ten = run.tension
     t_lo = min(row["T2_min"] for row in ten["rows"])
     t_hi = max(row["T2_max"] for row in ten["rows"])
-    lines.append(f"| Tension II within 7.94-13.94 N | Figs. 19-20 | {_f(t_lo)}-{_f(t_hi)} N | "
-                 f"{ten['verdict']} |")
+    lo, hi = ten["band"]
+    strict = t_lo >= lo and t_hi <= hi
+    rounding = "" if strict or not all(row["inside"] for row in ten["rows"]) else (
+        f" (inside {lo:g}-{hi:g} N only within the ±{ten['tol']:g} N rounding)")
+    lines.append(f"| Tension II within {lo:g}-{hi:g} N | Figs. 19-20 | {_f(t_lo)}-{_f(t_hi)} N"
+                 f"{rounding} | {ten['verdict']} |")
     sea = run.sea
     lines.append("| Sea states 4 and 6: less fluctuation with CDITM | Figs. 23-24 | "
                  + (f"range reduction {', '.join(_pct(r['reduction_range']) for r in sea['rows'])}"
-                    f" | {sea['verdict']} |" if sea["available"] else
+                    f"; RMS reduction {', '.join(_pct(r['reduction_rms']) for r in sea['rows'])}"
+                    f" (one {sea['t_end']:g}-s realisation per state, indicative) | "
+                    f"{sea['verdict']} |" if sea["available"] else
                     f"{NOT_AVAILABLE} | - |"))
     lines += ["", "## Section IV: dynamic analysis", ""]
     for r in run.studies:
@@ -192,13 +209,22 @@ def _section_v(run: P.PaperRun, figures: dict[str, str]) -> list[str]:
             "|---|---|---|---|"]
     for row in ten["rows"]:
         out.append(f"| {row['roll']:g} | {_f(row['T2_min'])} | {_f(row['T2_max'])} | "
-                   f"{'yes' if row['inside'] else 'no'} |")
+                   f"{_inside_text(row, lo, hi, ten['tol'])} |")
     out += ["", f"- Verdict: **{ten['verdict']}** (rule: T2 within {lo:g}-{hi:g} N, "
-                f"+- {ten['tol']:g} N for the paper's rounding). The ideal law keeps the "
+                f"±{ten['tol']:g} N for the paper's rounding). The ideal law keeps the "
                 "tension inside the band by construction; the paper's experimental overshoot "
                 "needs the winch dynamics (eqs. 22-23).", ""]
     out += _sea_section(run.sea, figures)
     return out
+
+
+def _inside_text(row: dict[str, Any], lo: float, hi: float, tol: float) -> str:
+    """'yes' only when T2 is strictly inside the paper's band; say when it needs the rounding."""
+    if not row["inside"]:
+        return "no"
+    if row["T2_min"] >= lo and row["T2_max"] <= hi:
+        return "yes"
+    return f"yes (within the ±{tol:g} N rounding of the paper's {lo:g}-{hi:g} N)"
 
 
 def _search_section(search: dict[str, Any]) -> list[str]:
@@ -246,11 +272,32 @@ def _sea_section(sea: dict[str, Any], figures: dict[str, str]) -> list[str]:
     for row in sea["rows"]:
         out.append(f"| {row['state']} | {_f(row['without_range'])} | {_f(row['with_range'])} | "
                    f"{_pct(row['reduction_range'])} | {_pct(row['reduction_rms'])} |")
-    out += ["", f"- Verdict: **{sea['verdict']}** (rule: range and RMS smaller with CDITM at "
-                "each state, and a smaller reduction at the higher state).", ""]
+    out += ["", "- Computed (reduction = 1 - with/without; negative: larger with CDITM): "
+            + "; ".join(f"sea state {row['state']}: range {_pct(row['reduction_range'])}, "
+                        f"RMS {_pct(row['reduction_rms'])}" for row in sea["rows"]) + ".",
+            _sea_caveat(sea),
+            f"- Verdict: **{sea['verdict']}**, indicative only (rule: range and RMS smaller "
+            "with CDITM at each state, and a smaller reduction at the higher state).", ""]
     for s in sea["comparisons"]:
         out += [f"![sea state {s}]({figures[f'sea_{s}']})", ""]
     return out
+
+
+def _sea_caveat(sea: dict[str, Any]) -> str:
+    """How little data the sea-state verdict rests on, from this run's windows."""
+    spans = []
+    for s, comp in sea["comparisons"].items():
+        w0, w1 = comp.window
+        # the window starts after one excitation period, here the peak period Tp
+        if w0 > 0:
+            spans.append(f"{w0:g}-{w1:g} s, {(w1 - w0) / w0:.1f} Tp (Tp = {w0:g} s) at sea "
+                         f"state {s}")
+        else:
+            spans.append(f"{w0:g}-{w1:g} s at sea state {s}")
+    return (f"- Caution: each sea state is one {sea['t_end']:g}-s realisation of the irregular "
+            f"motion with one random seed ({sea['seed']}), evaluated over "
+            f"{'; '.join(spans)}. The verdict is indicative, not statistically meaningful: "
+            "a claim about irregular seas needs many seeds and records of many peak periods.")
 
 
 def write_figures(run: P.PaperRun, out_dir: Path) -> dict[str, str]:
@@ -288,9 +335,20 @@ def write_figures(run: P.PaperRun, out_dir: Path) -> dict[str, str]:
 
 _CSS = ("body{font-family:sans-serif;max-width:1100px;margin:2em auto;line-height:1.45;"
         "padding:0 1em}table{border-collapse:collapse;font-size:0.85em;margin:0.5em 0}"
-        "td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}"
-        "td:first-child,th:first-child{text-align:left}img{max-width:100%}"
+        "td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
+        "td.n{text-align:right}img{max-width:100%}"
         "code{background:#f3f3f3;padding:0 2px}")
+
+
+def _is_separator(row: list[str]) -> bool:
+    """A Markdown table's separator row: every cell ``---``, ``:--``, ``--:`` or ``:-:``."""
+    return bool(row) and all(re.fullmatch(r":?-+:?", c.strip()) for c in row)
+
+
+def _cell(text: str) -> str:
+    """A table body cell; numbers (and percentages) are right-aligned."""
+    numeric = re.fullmatch(r"[-+]?\d+(\.\d+)?( %)?", text.strip())
+    return f"<td class='n'>{_inline(text)}</td>" if numeric else f"<td>{_inline(text)}</td>"
 
 
 def _inline(text: str) -> str:
@@ -310,10 +368,10 @@ def markdown_to_html(md: str, folder: Path, title: str) -> str:
     def flush() -> None:
         nonlocal table, items, para
         if table:
-            head, *rows = [r for r in table if not re.fullmatch(r"\|?(-+\|)+", "".join(r))]
+            head, *rows = [r for r in table if not _is_separator(r)]
             body.append("<table><tr>" + "".join(f"<th>{_inline(c)}</th>" for c in head)
-                        + "</tr>" + "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>"
-                                                             for c in r) + "</tr>" for r in rows)
+                        + "</tr>" + "".join("<tr>" + "".join(_cell(c) for c in r) + "</tr>"
+                                            for r in rows)
                         + "</table>")
         if items:
             out, depth = [], 0
@@ -383,7 +441,7 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
     md = render_markdown(run, figures, timing)
     write_text(out_dir / "report.md", md)
     write_text(out_dir / "report.html",
-               markdown_to_html(md, out_dir, "cditm: the paper's analysis reproduced"))
+               markdown_to_html(md, out_dir, TITLE))
     info = {"out_dir": str(out_dir), "figures": sorted(figures.values()), **timing,
             "report": [str(out_dir / "report.md"), str(out_dir / "report.html")]}
     return run, info

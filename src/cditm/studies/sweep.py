@@ -9,8 +9,10 @@ metric too. :func:`metrics_table` gives the rows of the CSV.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -88,12 +90,18 @@ def run_sweep(values: dict[str, list[float]], base: Config | None = None,
               laws: Sequence[str] | None = None, law: str = "damping",
               t_end: float = 30.0, excitation: Excitation | None = None,
               workers: int | None = None, client: Any = None,
-              progress: bool | None = None, window_start: float | None = None) -> Any:
-    """Run the grid of ``values`` (times ``laws``) and return the per-case metrics."""
+              progress: bool | None = None, window_start: float | None = None,
+              **solver: Any) -> Any:
+    """Run the grid of ``values`` (times ``laws``) and return the per-case metrics.
+
+    ``solver`` passes ``sample_dt``, ``dt`` and ``method`` on to every run.
+    """
+    if window_start is not None and window_start > t_end:
+        raise ConfigError(f"window_start={window_start:g} s is after t_end={t_end:g} s")
     cases = grid(base, laws=list(laws) if laws else None, **values)
     ds = simulate_many(cases, law=law, t_end=t_end, excitation=excitation, workers=workers,
                        client=client, progress=progress, keep_series=False,
-                       window_start=window_start)
+                       window_start=window_start, **solver)
     ds.attrs["swept"] = ",".join(values)
     ds.attrs["laws"] = ",".join(laws) if laws else law
     return ds
@@ -134,3 +142,42 @@ def sweep_lines(ds: Any, x_name: str) -> tuple[np.ndarray, list[tuple[str, dict[
                           for n, v in zip(others, key, strict=True)) or "all cases"
         lines.append((label, metrics))
     return xs, lines
+
+
+def prepare_out_dir(path: str | Path, option: str = "--out-dir") -> Path:
+    """The output folder, created if missing (its parent must exist); one-line errors."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ConfigError(f"{option} {str(path)!r} exists and is not a folder")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise ConfigError(f"{option} {str(path)!r}: folder {str(parent)!r} does not exist")
+    path.mkdir(exist_ok=True)
+    return path
+
+
+def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir: Path,
+                t_end: float, plot: bool = True) -> tuple[list[str], list[list[Any]], list[str]]:
+    """Write ``sweep.csv``, ``sweep.nc`` and one figure per swept parameter into ``out_dir``.
+
+    Returns the table header, its rows and the files written.
+    """
+    from cditm import __version__
+    from cditm.output import write_netcdf, write_table_csv
+
+    header, rows = metrics_table(ds)
+    write_table_csv(out_dir / "sweep.csv", header, rows,
+                    {"cditm_version": __version__, "swept": ds.attrs["swept"],
+                     "laws": ds.attrs["laws"], "t_end_s": t_end,
+                     "base_config": json.dumps(config.as_dict())})
+    write_netcdf(ds, out_dir / "sweep.nc")
+    files = [str(out_dir / "sweep.csv"), str(out_dir / "sweep.nc")]
+    if plot:
+        from cditm.plotting_studies import plot_sweep
+
+        for name in values:
+            xs, lines = sweep_lines(ds, name)
+            files.append(str(plot_sweep(xs, lines, out_dir / f"sweep_{name}.png",
+                                        f"{name} [{SPECS[name].unit}]",
+                                        title=f"cditm sweep of {name}")))
+    return header, rows, files
