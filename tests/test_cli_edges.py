@@ -99,3 +99,20 @@ def test_studies_refuse_an_interrupted_or_failed_batch():
     with pytest.raises(SimulationError, match="infeasible pre-tension"):
         require_complete(bad, "test")
     assert STATUS_NOT_RUN not in bad["status"].values
+
+
+@pytest.mark.parametrize("argv,text", [
+    (["--heading", "100"], "--heading needs an irregular sea"),
+    (["--sea-state", "4", "--seed", "1", "--gamma", "100"], "gamma=100.0 is out of range"),
+    (["--sea-state", "4", "--seed", "1", "--froude-scale", "0.5"], "froude_scale=0.5"),
+    (["--sea-state", "4"], "needs --seed"),
+])
+def test_sea_options_get_the_right_one_line_error(capsys, argv, text):
+    rc, _, err = run(capsys, "simulate", "--t-end", "6", *argv)
+    one_line_error(rc, err, text)
+
+
+def test_a_heading_past_360_is_wrapped():
+    from cditm.sea.irregular import SeaSpec
+
+    assert SeaSpec(seed=1, sea_state=4, heading=450.0).heading == 90.0

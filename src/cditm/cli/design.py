@@ -30,11 +30,16 @@ def register(sub: Any) -> None:
                    help="allowed crane-frame |psi_i| [deg] (default 8)")
     p.add_argument("--psi-o-max", type=float, default=3.0, metavar="DEG",
                    help="allowed crane-frame |psi_o| [deg] (default 3)")
-    p.add_argument("--f1s-min", type=float, default=5.0, metavar="N", help="(default 5)")
-    p.add_argument("--f1s-max", type=float, default=60.0, metavar="N", help="(default 60)")
-    p.add_argument("--delta-min", type=float, default=4.0, metavar="N", help="(default 4)")
-    p.add_argument("--delta-max", type=float, default=24.0, metavar="N", help="(default 24)")
-    p.add_argument("--delta-step", type=float, default=4.0, metavar="N", help="(default 4)")
+    p.add_argument("--f1s-min", type=float, default=5.0, metavar="NEWTON",
+                   help="smallest F1s searched [N] (default 5)")
+    p.add_argument("--f1s-max", type=float, default=60.0, metavar="NEWTON",
+                   help="largest F1s searched [N] (default 60)")
+    p.add_argument("--delta-min", type=float, default=4.0, metavar="NEWTON",
+                   help="smallest delta1 searched [N] (default 4)")
+    p.add_argument("--delta-max", type=float, default=24.0, metavar="NEWTON",
+                   help="largest delta1 searched [N] (default 24)")
+    p.add_argument("--delta-step", type=float, default=4.0, metavar="NEWTON",
+                   help="step of the delta1 grid [N] (default 4)")
     p.add_argument("--periods", type=float, default=3.0, metavar="N",
                    help="evaluated periods per run, after a first settling one (default 3)")
 

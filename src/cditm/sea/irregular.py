@@ -154,9 +154,17 @@ class SeaSpec:
         spectra._check(float(self.hs), float(self.tp))
         if self.gamma is not None and self.spectrum == "pm":
             raise ConfigError("gamma applies to the JONSWAP spectrum, not to 'pm'")
-        if self.heading is not None and not math.isfinite(self.heading):
-            raise ConfigError(f"heading={self.heading!r} deg must be finite")
+        if self.gamma is not None and not 1.0 <= self.gamma <= 7.0:
+            raise ConfigError(f"gamma={self.gamma!r} is out of range; allowed: [1, 7] "
+                              f"(DNV-RP-C205 3.5.5.5)")
+        if self.heading is not None:
+            if not math.isfinite(self.heading):
+                raise ConfigError(f"heading={self.heading!r} deg must be finite")
+            object.__setattr__(self, "heading", self.heading % 360.0)
         froude_time_factor(self.froude_scale)
+        if not self.froude_scale >= 1.0:
+            raise ConfigError(f"froude_scale={self.froude_scale!r} is out of range; allowed: "
+                              f">= 1 (full-scale length / model length)")
         n = self.n_components
         if isinstance(n, bool) or not isinstance(n, int) or not 8 <= n <= 5000:
             raise ConfigError(f"n_components={n!r} must be an integer in [8, 5000]")

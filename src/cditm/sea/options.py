@@ -41,6 +41,10 @@ def excitation_from_args(args: argparse.Namespace) -> Any | None:
         return RecordedMotion.from_csv(args.motion)
     if not sea:
         return None
+    if args.sea_state is None and (args.hs is None or args.tp is None):
+        given = next(n for n in sea if n not in ("sea_state",))
+        raise ConfigError(f"--{given.replace('_', '-')} needs an irregular sea: give "
+                          f"--sea-state N (or --hs M with --tp S) and --seed S")
     if args.seed is None:
         raise ConfigError("an irregular sea needs --seed S (an integer >= 0) to be reproducible")
     from cditm.sea.irregular import IrregularMotion, SeaSpec
@@ -70,8 +74,11 @@ def cmd_seastates(args: argparse.Namespace) -> int:
     for s in SEA_STATES:
         hi = "" if s.hs_max == float("inf") else f"{s.hs_max:g}"
         rng = f"> {s.hs_min:g}" if not hi else f"{s.hs_min:g}-{hi}"
-        fmt = lambda v: "-" if v is None else f"{v:g}"  # noqa: E731
-        print(f"{s.code:<5}{s.description:<19}{rng:<14}{fmt(s.hs):>8}{fmt(s.tp):>8}")
+        print(f"{s.code:<5}{s.description:<19}{rng:<14}{_opt(s.hs):>8}{_opt(s.tp):>8}")
     print(f"codes and ranges: {WMO_SOURCE}")
     print(f"Hs, Tp: {REPRESENTATIVE_SOURCE}")
     return 0
+
+
+def _opt(value: float | None) -> str:
+    return "-" if value is None else f"{value:g}"
