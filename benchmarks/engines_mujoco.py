@@ -104,13 +104,15 @@ def build_xml(case, timestep: float, integrator: str = "Euler") -> str:
 class MujocoModel:
     """Compiled model plus the per-step driver for one case and timestep."""
 
+    build = staticmethod(lambda case, timestep, integrator: build_xml(case, timestep, integrator))
+
     def __init__(self, case, timestep: float, integrator: str = "Euler"):
         if mujoco is None:
             raise RuntimeError("mujoco not installed")
         self.case = case
         self.h = timestep
         self.integrator = integrator
-        self.model = mujoco.MjModel.from_xml_string(build_xml(case, timestep, integrator))
+        self.model = mujoco.MjModel.from_xml_string(self.build(case, timestep, integrator))
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.pitch = case.pitch_amp != 0.0
@@ -235,24 +237,13 @@ class NativeMujocoModel(MujocoModel):
     """The same system with the ship motion and the taglines inside MuJoCo (see
     :func:`build_native_xml`); Python only calls ``mj_step(m, d, nstep)`` per output sample."""
 
+    build = staticmethod(
+        lambda case, timestep, integrator: build_native_xml(case, timestep, integrator))
+
     def __init__(self, case, timestep: float, integrator: str = "RK4"):
-        if mujoco is None:
-            raise RuntimeError("mujoco not installed")
         if min(case.F_s - case.delta) < 0.0:
             raise ValueError("a tension band reaching below zero needs the Python-loop model")
-        self.case = case
-        self.h = timestep
-        self.integrator = integrator
-        self.model = mujoco.MjModel.from_xml_string(build_native_xml(case, timestep, integrator))
-        self.data = mujoco.MjData(self.model)
-        m = self.model
-        self.pitch = case.pitch_amp != 0.0
-        self.roll_dof = m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "roll")]
-        self.pitch_dof = (m.jnt_dofadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "pitch")]
-                          if self.pitch else None)
-        hoist = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "hoist")
-        self.hoist_qadr = m.jnt_qposadr[hoist]
-        self.hoist_dadr = m.jnt_dofadr[hoist]
+        super().__init__(case, timestep, integrator)
 
     def run(self, t_end: float = 30.0, dt_out: float = 0.01):
         c, m, d, h = self.case, self.model, self.data, self.h
