@@ -4,6 +4,11 @@ A crane-frame point ``X2`` sits at ``X0 = 0P1 + A (P2 + Rz(theta2z)^T X2)`` in t
 frame, with ``A = R01^T`` (eq. 5). Velocities and accelerations follow exactly from ``A'`` and
 ``A''`` (:func:`cditm.frames.ship_rotation_T`); at ``theta2z = 0`` the jib-tip acceleration is
 the paper's eqs. 10-12. All functions are pure and vectorised over time.
+
+Two forms of the same kinematics live here: the NumPy functions (:func:`inertial_points`,
+:func:`base_motion`, :func:`crane_rotation`, :func:`crane_frame_swing`) read like the equations
+and serve users and the tests; :func:`packed_base_rows` is the compiled form the solver calls
+on every grid point, checked against them in ``tests/test_kinematics.py``.
 """
 
 from __future__ import annotations
