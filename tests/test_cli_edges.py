@@ -116,3 +116,19 @@ def test_a_heading_past_360_is_wrapped():
     from cditm.sea.irregular import SeaSpec
 
     assert SeaSpec(seed=1, sea_state=4, heading=450.0).heading == 90.0
+
+
+def test_sweep_and_compare_run_in_an_irregular_sea(capsys, tmp_path):
+    sea = ["--sea-state", "4", "--seed", "1", "--froude-scale", "30", "--t-end", "12"]
+    rc, out, _ = run(capsys, "sweep", "F1s=20,40", *sea, "--no-plot", "--json",
+                     "--out-dir", str(tmp_path / "s"))
+    assert rc == 0
+    d = json.loads(out)
+    irregular = [r[d["header"].index("psi_i_range")] for r in d["rows"]]
+    rc, out, _ = run(capsys, "sweep", "F1s=20,40", "--t-end", "12", "--no-plot", "--json",
+                     "--out-dir", str(tmp_path / "r"))
+    d = json.loads(out)
+    regular = [r[d["header"].index("psi_i_range")] for r in d["rows"]]
+    assert irregular != regular
+    rc, out, _ = run(capsys, "compare", *sea, "--laws", "none,damping", "--json")
+    assert rc == 0 and json.loads(out)["reduction"][0]["law"] == "damping"

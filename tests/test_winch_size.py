@@ -55,3 +55,23 @@ def test_bad_size_options_get_one_line_errors(args, name, capsys):
 def test_size_rejects_an_ideal_law():
     with pytest.raises(ConfigError, match="not a winch law"):
         SizingSpec(law="damping")
+
+
+def test_size_takes_sea_state_scenarios():
+    from cditm.sizing import SizingSpec, size
+
+    spec = SizingSpec(roll_max=0.0, sea_states=(4,), seed=1, froude_scale=30.0, psi_i_max=25.0,
+                      psi_o_max=3.0, delta_min=4.0, delta_max=4.0, coarse=3, bisect=0,
+                      periods=1.0)
+    rep = size(Config(), spec)
+    assert [s["label"] for s in rep["scenarios_deg"]] == ["sea state 4"]
+    assert rep["sea"] == {"seed": 1, "froude_scale": 30.0}
+    assert rep["reference_without_cditm_deg"][0]["psi_i_max"] > 1.0  # the sea moves the rig
+    assert rep["search"]["designs_evaluated"] >= 1
+
+
+def test_size_refuses_a_bad_sea_state_before_searching():
+    from cditm.sizing import SizingSpec
+
+    with pytest.raises(ConfigError, match="sea state 12"):
+        SizingSpec(roll_max=0.0, sea_states=(12,))

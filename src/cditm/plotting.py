@@ -42,7 +42,10 @@ def _pyplot() -> Any:
 
 
 def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
-    """Swing angles (crane frame, and inertial dashed) and tensions against time.
+    """Swing angles (crane frame, and inertial dashed), tensions and the ship motion.
+
+    The bottom panel shows the ship's pitch and roll [deg] (and yaw, and translations [m] on a
+    second axis, when the motion has them): the excitation that drove the run.
 
     Parameters
     ----------
@@ -56,7 +59,8 @@ def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
     path = check_figure_path(path)
     plt = _pyplot()
     t = result.t
-    fig, (ax_swing, ax_tension) = plt.subplots(2, 1, figsize=(11, 6.5), sharex=True)
+    fig, (ax_swing, ax_tension, ax_ship) = plt.subplots(
+        3, 1, figsize=(11, 8.5), sharex=True, gridspec_kw={"height_ratios": [3, 3, 2]})
     colours = {"psi_i": "tab:blue", "psi_o": "tab:orange"}
     for name, colour in colours.items():
         ax_swing.plot(t, snap_zero(result[name]), color=colour, lw=1.4,
@@ -74,7 +78,22 @@ def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
         f2, d2 = result.statics.F_s[1], result.statics.delta[1]
         ax_tension.axhspan(f2 - d2, f2 + d2, color="tab:orange", alpha=0.08,
                            label="eq. 24 band of II")
-    ax_tension.set_xlabel("time t [s]")
+    for name, label in (("theta1x", "pitch theta1x"), ("theta1y", "roll theta1y"),
+                        ("theta1z", "yaw theta1z")):
+        if name in result.data:
+            ax_ship.plot(t, snap_zero(result[name]), lw=1.1, label=label)
+    ax_ship.set_ylabel("ship angle [deg]")
+    ax_ship.grid(alpha=0.3)
+    moves = [n for n in ("sway", "surge", "heave") if n in result.data]
+    if moves:
+        ax_move = ax_ship.twinx()
+        for name in moves:
+            ax_move.plot(t, result[name], lw=0.9, ls=":", label=f"{name} [m]")
+        ax_move.set_ylabel("translation [m]")
+        ax_move.legend(loc="lower left", bbox_to_anchor=(1.08, 0.0), fontsize=8)
+    # with a translation axis on the right, keep the legend clear of its tick labels
+    ax_ship.legend(loc="upper left", bbox_to_anchor=(1.08 if moves else 1.01, 1.0), fontsize=8)
+    ax_ship.set_xlabel("time t [s]")
     ax_tension.set_ylabel("tagline tension [N]")
     ax_tension.grid(alpha=0.3)
     ax_tension.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)

@@ -1,16 +1,18 @@
 """Tagline and winch sizing (``cditm size``): the smallest pre-tension and band that do the job.
 
-For a set of regular-motion scenarios (roll amplitudes, pitch amplitudes, one period) and an
-allowed crane-frame swing, find the smallest pre-tension ``F1s`` and threshold ``delta1``
+For a set of scenarios (regular roll amplitudes, regular pitch amplitudes at one period, and
+irregular WMO sea states of one seed, optionally Froude-scaled to the rig) and an allowed
+crane-frame swing, find the smallest pre-tension ``F1s`` and threshold ``delta1``
 (``F2s, F3s, delta2, delta3`` from the statics, model.md section 5) such that, in every
 scenario, under a winch law:
 
 * no tagline goes slack, and
 * the crane-frame swing ``|psi_i|``, ``|psi_o|`` stays within the limits,
 
-both over the evaluation window (after one excitation period; the start from rest is an
-artificial transient). Then report the winch torque, speed and power that design requires,
-peak and RMS per tagline, the worst over the scenarios: what a motor must deliver.
+both over the evaluation window (after one excitation period, the peak period of a sea state;
+the start from rest is an artificial transient). Then report the winch torque, speed and power
+that design requires, peak and RMS per tagline, the worst over the scenarios: what a motor must
+deliver.
 
 Search: for each ``delta1`` of a grid, a coarse grid of ``F1s`` (``delta1 < F1s``, so the band
 stays above zero), then bisection between the last infeasible and the first feasible value.
@@ -35,6 +37,25 @@ from cditm.statics import TAGLINES
 
 
 @dataclass(frozen=True)
+class Scenario:
+    """One ship motion of the scenario set: regular amplitudes [deg] or a WMO sea state."""
+
+    pitch: float
+    roll: float
+    sea_state: int | None = None
+
+    @property
+    def label(self) -> str:
+        if self.sea_state is not None:
+            return f"sea state {self.sea_state}"
+        return f"pitch {self.pitch:g}/roll {self.roll:g} deg"
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"label": self.label, "pitch": self.pitch, "roll": self.roll,
+                "sea_state": self.sea_state}
+
+
+@dataclass(frozen=True)
 class SizingSpec:
     """What to size for. Angles [deg], forces [N], times [s]."""
 
@@ -54,6 +75,9 @@ class SizingSpec:
     bisect: int = 5
     periods: float = 3.0
     law: str = "winch"
+    sea_states: tuple[int, ...] = ()
+    seed: int = 1
+    froude_scale: float = 1.0
 
     def __post_init__(self) -> None:
         def check(name: str, ok: bool, what: str) -> None:
@@ -78,17 +102,25 @@ class SizingSpec:
               f"N must be finite and >= delta-min={self.delta_min:g} N")
         check("coarse", self.coarse >= 2, "must be >= 2")
         check("bisect", 0 <= self.bisect <= 30, "must be in [0, 30]")
-        if self.roll_max == 0.0 and self.pitch_max == 0.0:
-            raise ConfigError("size: no scenario (roll-max and pitch-max are both 0)")
+        if self.roll_max == 0.0 and self.pitch_max == 0.0 and not self.sea_states:
+            raise ConfigError("size: no scenario (roll-max and pitch-max are both 0 and no "
+                              "--sea-state is given)")
+        if self.sea_states:  # fail now, not in the middle of the search
+            from cditm.sea.irregular import SeaSpec
+
+            for s in self.sea_states:
+                SeaSpec(seed=self.seed, sea_state=s, froude_scale=self.froude_scale)
         if not self.law.startswith("winch"):
             raise ConfigError(f"size: law {self.law!r} is not a winch law (winch, "
                               f"winch-deadband, winch-tracking)")
 
-    def scenarios(self) -> list[tuple[float, float]]:
-        """``(pitch, roll)`` amplitudes [deg], one motion at a time."""
-        out = [(0.0, a) for a in _amplitudes(self.roll_max, self.roll_step)]
-        out += [(a, 0.0) for a in _amplitudes(self.pitch_max, self.pitch_step)]
+    def scenarios(self) -> list[Scenario]:
+        """Regular roll, then regular pitch amplitudes [deg], then irregular sea states."""
+        out = [Scenario(0.0, a) for a in _amplitudes(self.roll_max, self.roll_step)]
+        out += [Scenario(a, 0.0) for a in _amplitudes(self.pitch_max, self.pitch_step)]
+        out += [Scenario(0.0, 0.0, s) for s in self.sea_states]
         return out
+
 
     def deltas(self) -> list[float]:
         n = math.floor((self.delta_max - self.delta_min) / self.delta_step + 1e-9)
@@ -102,12 +134,21 @@ def _amplitudes(top: float, step: float) -> list[float]:
     return [min(top, step * (i + 1)) for i in range(n)]
 
 
-def _run(config: Config, law: str, pitch: float, roll: float, t_end: float) -> Any:
+def _run(config: Config, law: str, scenario: Scenario, spec: SizingSpec) -> Any:
+    """Simulate one scenario for ``periods`` evaluated periods after a settling one."""
     from cditm.simulate import simulate
 
-    c = config.replace(theta1x_amp=pitch, theta1y_amp=roll)
-    return simulate(c, law=law, t_end=t_end, excitation=RegularMotion.from_config(c),
-                    sample_dt=0.01)
+    if scenario.sea_state is None:
+        c = config.replace(theta1x_amp=scenario.pitch, theta1y_amp=scenario.roll)
+        excitation: Any = RegularMotion.from_config(c)
+    else:
+        from cditm.sea.irregular import IrregularMotion, SeaSpec
+
+        c = config
+        excitation = IrregularMotion.from_sea(SeaSpec(
+            seed=spec.seed, sea_state=scenario.sea_state, froude_scale=spec.froude_scale))
+    t_end = _t_end(excitation.period, spec.periods)
+    return simulate(c, law=law, t_end=t_end, excitation=excitation, sample_dt=0.01)
 
 
 def _t_end(period: float, periods: float) -> float:
@@ -125,9 +166,9 @@ def evaluate(config: Config, spec: SizingSpec, f1s: float, delta1: float) -> dic
     worst_i = worst_o = 0.0
     slack = 0
     duty: dict[str, dict[str, dict[str, float]]] = {}
-    for pitch, roll in spec.scenarios():
+    for scenario in spec.scenarios():
         try:
-            r = _run(c, spec.law, pitch, roll, _t_end(period, spec.periods))
+            r = _run(c, spec.law, scenario, spec)
         except CditmError as exc:
             return {"feasible": False, "reason": str(exc), "F1s": f1s, "delta1": delta1}
         if not r.success:
@@ -198,7 +239,9 @@ def size(config: Config, spec: SizingSpec) -> dict[str, Any]:
             best = found
     out: dict[str, Any] = {
         "law": spec.law, "period_s": spec.period or config.period,
-        "scenarios_deg": [{"pitch": p, "roll": r} for p, r in spec.scenarios()],
+        "scenarios_deg": [s.as_dict() for s in spec.scenarios()],
+        "sea": {"seed": spec.seed, "froude_scale": spec.froude_scale} if spec.sea_states
+        else None,
         "limits_deg": {"psi_i": spec.psi_i_max, "psi_o": spec.psi_o_max},
         "search": {"F1s_N": [spec.f1s_min, spec.f1s_max], "delta1_N": spec.deltas(),
                    "coarse": spec.coarse, "bisect": spec.bisect, "designs_evaluated": n_runs},
@@ -230,10 +273,10 @@ def _without(config: Config, spec: SizingSpec) -> list[dict[str, float]]:
     period = spec.period or config.period
     c = config.replace(period=period)
     rows = []
-    for pitch, roll in spec.scenarios():
-        r = _run(c, "none", pitch, roll, _t_end(period, spec.periods))
+    for scenario in spec.scenarios():
+        r = _run(c, "none", scenario, spec)
         s = r.summary()
-        rows.append({"pitch": pitch, "roll": roll,
+        rows.append({**scenario.as_dict(),
                      "psi_i_max": max(abs(s["psi_i"]["max"] or 0), abs(s["psi_i"]["min"] or 0)),
                      "psi_o_max": max(abs(s["psi_o"]["max"] or 0), abs(s["psi_o"]["min"] or 0))})
     return rows
@@ -243,7 +286,7 @@ def format_report(rep: dict[str, Any]) -> str:
     """Text form of :func:`size`'s report."""
     lines = [
         f"cditm size: law {rep['law']}, period {rep['period_s']:g} s, scenarios "
-        + ", ".join(f"pitch {s['pitch']:g}/roll {s['roll']:g} deg" for s in rep["scenarios_deg"]),
+        + ", ".join(s["label"] for s in rep["scenarios_deg"]),
         f"limits (crane frame, evaluation window): |psi_i| <= {rep['limits_deg']['psi_i']:g} deg, "
         f"|psi_o| <= {rep['limits_deg']['psi_o']:g} deg, no slack",
         f"{'delta1 [N]':>10}  {'smallest F1s [N]':>17}",

@@ -42,6 +42,12 @@ def register(sub: Any) -> None:
                    help="step of the delta1 grid [N] (default 4)")
     p.add_argument("--periods", type=float, default=3.0, metavar="N",
                    help="evaluated periods per run, after a first settling one (default 3)")
+    p.add_argument("--sea-state", dest="sea_states", type=int, action="append", default=[],
+                   metavar="CODE", help="add an irregular WMO sea-state scenario (repeatable)")
+    p.add_argument("--seed", type=int, default=1, metavar="INT",
+                   help="seed of the sea states' random phases (default 1)")
+    p.add_argument("--froude-scale", type=float, default=1.0, metavar="LAMBDA",
+                   help="full-scale/model length ratio for the sea states (default 1)")
 
 
 def cmd_size(args: argparse.Namespace) -> int:
@@ -53,7 +59,8 @@ def cmd_size(args: argparse.Namespace) -> int:
         pitch_step=args.pitch_step, period=args.period, psi_i_max=args.psi_i_max,
         psi_o_max=args.psi_o_max, f1s_min=args.f1s_min, f1s_max=args.f1s_max,
         delta_min=args.delta_min, delta_max=args.delta_max, delta_step=args.delta_step,
-        periods=args.periods, law=args.law,
+        periods=args.periods, law=args.law, sea_states=tuple(args.sea_states),
+        seed=args.seed, froude_scale=args.froude_scale,
     )
     rep = size(config, spec)
     if args.json:

@@ -15,6 +15,7 @@ from cditm.cli.common import (
 )
 from cditm.config import PARAMS
 from cditm.laws import law_names
+from cditm.sea.options import add_sea_options, excitation_from_args
 from cditm.settings import load_run_settings
 
 PARAMS_BY_NAME = {p.name: p for p in PARAMS}
@@ -38,6 +39,7 @@ def register(sub: Any) -> None:
                    help="folder of sweep.csv, sweep.nc and the figures (default ./sweep)")
     p.add_argument("--no-plot", action="store_true", help="no figures")
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    add_sea_options(p)
 
     p = sub.add_parser("paper", help="reproduce the paper's Sections IV-V: figures and report")
     p.add_argument("--out", default="report", metavar="DIR", help="output folder (./report)")
@@ -51,6 +53,7 @@ def register(sub: Any) -> None:
     p.add_argument("--t-end", type=float, metavar="S", help="duration [s] (default 30)")
     p.add_argument("--plot", metavar="FILE.png", help="overlaid swing figure")
     p.add_argument("--plot-reduction", metavar="FILE.png", help="reduction bar figure")
+    add_sea_options(p)
 
     p = sub.add_parser("validate", help="a rig measurement against the simulation")
     add_config_options(p)
@@ -97,7 +100,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     ds = run_sweep(values, config, laws=laws, law=run.law, t_end=run.t_end,
                    workers=args.workers, client=args.scheduler, progress=args.progress,
                    window_start=run.window_start, sample_dt=run.sample_dt, dt=run.dt,
-                   method=run.method)
+                   method=run.method, excitation=excitation_from_args(args))
     header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
                                       plot=not args.no_plot)
     status = ds["status"].values
@@ -160,7 +163,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
             from cditm.plotting import check_figure_path
 
             check_figure_path(getattr(args, opt), f"--{opt.replace('_', '-')}")
-    comp, rows = compare(config, laws, t_end=run.t_end, window_start=run.window_start)
+    comp, rows = compare(config, laws, excitation=excitation_from_args(args), t_end=run.t_end,
+                         window_start=run.window_start)
     if args.plot:
         from cditm.plotting_studies import plot_comparison
 
