@@ -54,7 +54,7 @@ def main() -> int:
     result = cditm.simulate(config)
     rows["to_xarray"] = best_and_median(result.to_xarray, args.repeat)
 
-    exe = shutil.which("cditm") or f"{sys.executable} -m cditm.cli"
+    exe = shutil.which("cditm") or f"{sys.executable} -m cditm"
     fresh = []
     for _ in range(3):
         t0 = time.perf_counter()

@@ -31,3 +31,13 @@ def test_example_config_is_table_1():
     assert cditm.load_toml(path) == cditm.Config()
     run = load_run_settings(path)
     assert (run.law, run.t_end, run.sample_dt) == ("damping", 30.0, 0.01)
+
+
+def test_python_dash_m_runs_the_command():
+    import subprocess
+    import sys
+
+    for module in ("cditm", "cditm.cli"):
+        out = subprocess.run([sys.executable, "-m", module, "--version"], capture_output=True,
+                             text=True, check=True)
+        assert out.stdout.startswith("cditm ")

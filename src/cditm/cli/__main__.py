@@ -1,0 +1,7 @@
+"""``python -m cditm.cli``: the ``cditm`` command."""
+
+import sys
+
+from cditm.cli import main
+
+sys.exit(main())
