@@ -104,7 +104,7 @@ def build_xml(case, timestep: float, integrator: str = "Euler") -> str:
 class MujocoModel:
     """Compiled model plus the per-step driver for one case and timestep."""
 
-    build = staticmethod(lambda case, timestep, integrator: build_xml(case, timestep, integrator))
+    build = staticmethod(build_xml)
 
     def __init__(self, case, timestep: float, integrator: str = "Euler"):
         if mujoco is None:
@@ -124,14 +124,19 @@ class MujocoModel:
         self.hoist_dadr = m.jnt_dofadr[hoist]
         self.payload = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "payload")
 
-    def run(self, t_end: float = 30.0, dt_out: float = 0.01):
-        """Simulate from the plumb payload moving with the jib tip; (t, psi_i, psi_o) [deg]."""
-        c, m, d, h = self.case, self.model, self.data, self.h
+    def _reset(self, t_end: float, dt_out: float) -> tuple[int, int]:
+        """Steps per output sample and number of samples; the MuJoCo state back to start."""
+        h = self.h
         stride = round(dt_out / h)
         if abs(stride * h - dt_out) > 1e-9 * dt_out:
             raise ValueError(f"timestep {h} must divide dt_out {dt_out}")
-        n_out = round(t_end / dt_out)
-        mujoco.mj_resetData(m, d)
+        mujoco.mj_resetData(self.model, self.data)
+        return stride, round(t_end / dt_out)
+
+    def run(self, t_end: float = 30.0, dt_out: float = 0.01):
+        """Simulate from the plumb payload moving with the jib tip; (t, psi_i, psi_o) [deg]."""
+        c, m, d, h = self.case, self.model, self.data, self.h
+        stride, n_out = self._reset(t_end, dt_out)
         w = 2.0 * math.pi / c.period
         ax, ay = c.pitch_amp, c.roll_amp
         rdof, pdof = self.roll_dof, self.pitch_dof
@@ -237,8 +242,7 @@ class NativeMujocoModel(MujocoModel):
     """The same system with the ship motion and the taglines inside MuJoCo (see
     :func:`build_native_xml`); Python only calls ``mj_step(m, d, nstep)`` per output sample."""
 
-    build = staticmethod(
-        lambda case, timestep, integrator: build_native_xml(case, timestep, integrator))
+    build = staticmethod(build_native_xml)
 
     def __init__(self, case, timestep: float, integrator: str = "RK4"):
         if min(case.F_s - case.delta) < 0.0:
@@ -246,12 +250,8 @@ class NativeMujocoModel(MujocoModel):
         super().__init__(case, timestep, integrator)
 
     def run(self, t_end: float = 30.0, dt_out: float = 0.01):
-        c, m, d, h = self.case, self.model, self.data, self.h
-        stride = round(dt_out / h)
-        if abs(stride * h - dt_out) > 1e-9 * dt_out:
-            raise ValueError(f"timestep {h} must divide dt_out {dt_out}")
-        n_out = round(t_end / dt_out)
-        mujoco.mj_resetData(m, d)
+        c, m, d = self.case, self.model, self.data
+        stride, n_out = self._reset(t_end, dt_out)
         w = 2.0 * math.pi / c.period
         d.qvel[self.roll_dof] = c.roll_amp * w
         if self.pitch:

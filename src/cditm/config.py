@@ -343,9 +343,3 @@ def load_toml(path: str | Path, run_sections: tuple[str, ...] = ("run",)) -> Con
     data = read_toml(path)
     params = {k: v for k, v in data.items() if k not in run_sections}
     return Config(**_section_values(params, str(path)))
-
-
-def config_from_mapping(values: dict[str, Any], base: Config | None = None) -> Config:
-    """A :class:`Config` from ``{name: value}``, starting from ``base`` (default Table 1)."""
-    base = base or Config()
-    return base.replace(**values)

@@ -76,7 +76,6 @@ OBS_TAU = 27  # winch torque tau_k [N m] (eq. 22)
 OBS_TREF = 30  # tension the controller drives toward [N]
 N_OBS = 33
 
-N_PENDULUM_STATES = 4
 
 STATUS_OK, STATUS_NONFINITE, STATUS_PSI_O_LIMIT = 0, 1, 2
 

@@ -13,12 +13,9 @@ from cditm.cli.common import (
     load_config,
     print_json,
 )
-from cditm.config import PARAMS
 from cditm.laws import law_names
 from cditm.sea.options import add_sea_options, excitation_from_args
 from cditm.settings import load_run_settings
-
-PARAMS_BY_NAME = {p.name: p for p in PARAMS}
 
 
 def register(sub: Any) -> None:
