@@ -141,8 +141,9 @@ class SimulationResult:
         for the winch laws, per tagline that went slack (from the interpolated slack events).
         """
         lines = []
-        if self.statics is not None and self.statics.balance_warning():
-            lines.append(self.statics.balance_warning())
+        balance = self.statics.balance_warning() if self.statics is not None else None
+        if balance:
+            lines.append(balance)
         hoist = self.data["hoist_tension"]
         if hoist.size and hoist.min() < 0.0:
             k = int(np.argmin(hoist))
