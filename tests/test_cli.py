@@ -174,7 +174,7 @@ def test_statics_with_overrides(capsys):
     d = json.loads(out)
     assert d["F2s"] == 12.0 and "F2s" not in d["derived"]
     rc, out, err = run(capsys, "statics", "--set", "F2s=12", "--set", "F3s=12")
-    assert rc == 0 and "do not balance the payload at rest" in err
+    assert rc == 0 and "do not hold the payload plumb" in err and "leans" in err
     rc, out, err = run(capsys, "statics", "--set", "F2s=12")
     assert rc == 2 and "set both F2s and F3s or neither" in err and err.count("\n") == 1
 

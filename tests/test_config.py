@@ -86,7 +86,8 @@ def test_defaults_are_table_1():
     for name in DERIVED:
         assert getattr(c, name) is None, name
     assert c.psi_i0 == c.psi_o0 == c.dpsi_i0 == c.dpsi_o0 == 0.0
-    assert set(c.as_dict()) == set(RANGES)
+    assert set(c.as_dict()) == set(RANGES) | {"mechanism"}
+    assert c.as_dict()["mechanism"] == {"kind": "cditm"}
 
 
 def test_config_is_frozen():
@@ -323,7 +324,7 @@ VALID_VALUES = st.fixed_dictionaries({name: _param_strategy(name) for name in so
 @given(values=VALID_VALUES)
 def test_valid_configs_round_trip(values):
     c = Config(**values)
-    assert c.as_dict() == values
+    assert c.as_dict() == {**values, "mechanism": {"kind": "cditm"}}
     assert Config(**c.as_dict()) == c
     assert Config().replace(**values) == c
     # through NAME=VALUE text, as --set passes it
@@ -575,7 +576,8 @@ def test_statics_keeps_explicit_values():
     assert "delta2" in st_.derived
     # hand-set tensions leave an unbalanced horizontal force, and say so
     assert np.linalg.norm(st_.residual[:2]) > 0.1
-    assert "do not balance the payload at rest" in st_.balance_warning()
+    assert "do not hold the payload plumb" in st_.balance_warning()
+    assert st_.rest_pose[0] < 0.0 and abs(st_.rest_pose[1]) < 1e-12  # II, III pull it back
     assert solve_statics(Config()).balance_warning() is None
 
 

@@ -1,15 +1,16 @@
-"""Dynamics (eqs. 13-21, model.md section 4): analytic solutions, invariants, symmetry."""
+"""Dynamics (eqs. 13-21, docs/model.md section 4): analytic solutions, invariants, symmetry."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
 import cditm
-from cditm import dynamics as dyn
 from cditm.config import Config
+from cditm.core import layout
 from cditm.excitation import FixedBase
 from cditm.kinematics import swing_unit_vector
 from cditm.laws import make_law
@@ -135,7 +136,7 @@ def test_negative_tension_demand_is_reported_and_clamped():
 
 def test_run_stops_at_the_out_of_plane_limit_with_a_message():
     r = cditm.simulate(Config(dpsi_o0=600.0), law="none", t_end=5.0)
-    assert r.status == dyn.STATUS_PSI_O_LIMIT
+    assert r.status == layout.STATUS_PSI_O_LIMIT
     assert "t=" in r.message and "psi_o" in r.message
     assert 0.0 < r.t[-1] < 1.0
     assert np.max(np.abs(r["psi_o_inertial"])) <= 85.0
@@ -143,10 +144,10 @@ def test_run_stops_at_the_out_of_plane_limit_with_a_message():
 
 def test_non_finite_state_stops_the_run():
     c = Config()
-    problem, _ = build_problem(c, make_law("none", c), FixedBase(), 1.0, 0.01)
-    bad = type(problem)(**{**problem.__dict__, "y0": np.array([0.1, 0.0, np.inf, 0.0])})
+    problem, _, _ = build_problem(c, make_law("none", c), FixedBase(), 1.0, 0.01)
+    bad = dataclasses.replace(problem, y0=np.array([0.1, 0.0, np.inf, 0.0]))
     traj = solve_rk4(bad)
-    assert traj.status == dyn.STATUS_NONFINITE
+    assert traj.status == layout.STATUS_NONFINITE
     assert "non-finite" in traj.message and "t=" in traj.message
     assert traj.t.size == 1
 

@@ -170,36 +170,57 @@ def test_anchor_points_follow_model_md_section_2():
     assert np.dot(down.F - down.E, j) == pytest.approx(0.0, abs=1e-12)
 
 
+def _compiled_rows(geo, motion):
+    from cditm.core.base import fill_rows
+    from cditm.core.layout import base_width
+
+    points = np.stack([geo.D, geo.F, geo.N, geo.S])
+    out = np.empty((motion.t.size, base_width(3)))
+    c = np.ascontiguousarray
+    fill_rows(c(motion.angles), c(motion.rates), c(motion.accels), c(motion.position),
+              c(motion.velocity), c(motion.acceleration), c(geo.to_ship(points)),
+              c(rot("z", geo.slew)), out)
+    return out
+
+
 def test_compiled_base_rows_equal_the_numpy_kinematics():
-    """The solver's compiled packing against the readable NumPy formulation."""
-    from cditm.kinematics import (
-        BASE_ANCHOR_VEL,
-        BASE_ANCHORS,
-        BASE_ANGLES,
-        BASE_D,
-        BASE_DD,
-        BASE_DDD,
-        BASE_ORIGIN,
-        BASE_R02,
-        crane_rotation,
-        packed_base_rows,
-    )
+    """The solver's compiled rows (cditm.core.base) against the readable NumPy formulation."""
+    from cditm.core import layout as L
+    from cditm.kinematics import crane_rotation
 
     geo = crane_geometry(Config(theta2z=-60.0, Lx=0.3, Ly=0.9, Lz=-0.2, beta1=70.0, beta2=25.0))
     motion = SixDof().sample(np.linspace(0.0, 20.0, 97))
-    rows = packed_base_rows(geo, motion)
+    rows = _compiled_rows(geo, motion)
     ref = base_motion(geo, motion)
     n = motion.t.size
-    np.testing.assert_allclose(rows[:, BASE_D], ref.D, atol=1e-13)
-    np.testing.assert_allclose(rows[:, BASE_DD], ref.D_dot, atol=1e-13)
-    np.testing.assert_allclose(rows[:, BASE_DDD], ref.D_ddot, atol=1e-13)
-    np.testing.assert_allclose(rows[:, BASE_ANCHORS], ref.anchors.reshape(n, 9), atol=1e-13)
-    np.testing.assert_allclose(rows[:, BASE_ANCHOR_VEL], ref.anchor_vel.reshape(n, 9),
-                               atol=1e-13)
-    np.testing.assert_allclose(rows[:, BASE_R02], crane_rotation(geo, motion).reshape(n, 9),
-                               atol=1e-14)
-    np.testing.assert_array_equal(rows[:, BASE_ANGLES], motion.angles)
-    np.testing.assert_array_equal(rows[:, BASE_ORIGIN], motion.position)
+    np.testing.assert_allclose(rows[:, L.B_D:L.B_D + 3], ref.D, atol=1e-13)
+    np.testing.assert_allclose(rows[:, L.B_DV:L.B_DV + 3], ref.D_dot, atol=1e-13)
+    np.testing.assert_allclose(rows[:, L.B_DA:L.B_DA + 3], ref.D_ddot, atol=1e-13)
+    lines = rows[:, L.B_LINES:].reshape(n, 3, L.B_LINE_W)
+    np.testing.assert_allclose(lines[:, :, :3], ref.anchors, atol=1e-13)
+    np.testing.assert_allclose(lines[:, :, 3:], ref.anchor_vel, atol=1e-13)
+    np.testing.assert_allclose(rows[:, L.B_R02:L.B_R02 + 9],
+                               crane_rotation(geo, motion).reshape(n, 9), atol=1e-14)
+    np.testing.assert_array_equal(rows[:, L.B_ANGLES:L.B_ANGLES + 3], motion.angles)
+    np.testing.assert_array_equal(rows[:, L.B_ORIGIN:L.B_ORIGIN + 3], motion.position)
+
+
+def test_fused_regular_rows_equal_the_sampled_path():
+    """The fused regular-motion pass gives the rows of sampling RegularMotion, then packing."""
+    from cditm.core.base import fill_rows_regular
+    from cditm.core.layout import base_width
+
+    geo = crane_geometry(Config(theta2z=25.0, Lx=0.2, beta1=30.0))
+    exc = RegularMotion(math.radians(4.0), math.radians(-6.0), 5.5, 0.3, -1.1)
+    h = 0.004
+    t = (10 + np.arange(501)) * h
+    ref = _compiled_rows(geo, exc.sample(t))
+    out = np.empty((t.size, base_width(3)))
+    amp, omega, phase = exc.harmonic()
+    points = np.stack([geo.D, geo.F, geo.N, geo.S])
+    fill_rows_regular(10.0, h, amp, omega, phase, np.ascontiguousarray(geo.to_ship(points)),
+                      np.ascontiguousarray(rot("z", geo.slew)), out)
+    np.testing.assert_allclose(out, ref, rtol=0, atol=1e-14)
 
 
 def paper_jib_tip_acceleration(c, t1x, t1y, d1x, d1y, dd1x, dd1y):

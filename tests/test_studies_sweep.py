@@ -109,14 +109,15 @@ def test_sweep_metrics_equal_single_runs():
 
 
 def test_sweep_picks_up_extra_metrics_a_law_adds():
-    from cditm.batch import _metric_row
-
-    s = cditm.simulate(t_end=4.0)
-    summary = dict(s.summary(), winch={"power_W": {"max": 12.5, "unit": "W"}, "slack": 0})
-    row = _metric_row(summary, s)
-    assert row["winch_power_W_max"] == 12.5 and row["winch_slack"] == 0.0
+    s = cditm.simulate(law="winch", t_end=8.0)
+    row = s.metrics().row()
+    duty = s.law_report["duty"]["II"]["power_W"]["peak"]
+    assert row["winch_duty_II_power_W_peak"] == duty > 0.0  # the law's report, flattened
+    assert row["tau2_max"] == s["tau2"][s.t >= s.window[0] - 1e-12].max()  # its own series
     assert row["tension_demand_min"] == pytest.approx(s.tension_demand[
         s.t >= s.window[0] - 1e-12].min())
+    ds = run_sweep({"F1s": [40.0]}, law="winch", t_end=8.0, workers=1, progress=False)
+    assert ds["winch_duty_II_power_W_peak"].values[0] == duty
 
 
 def test_sweep_cli_writes_csv_netcdf_and_figures(tmp_path, capsys):

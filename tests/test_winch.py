@@ -7,14 +7,13 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import cditm
-from cditm import dynamics as dyn
 from cditm.config import Config
 from cditm.errors import ConfigError
 from cditm.excitation import FixedBase
 from cditm.laws import make_law
+from cditm.laws.winch_report import below_zero_intervals
 from cditm.simulate import build_problem
 from cditm.statics import solve_statics
-from cditm.winch import below_zero_intervals
 
 WINCH_LAWS = ("winch-deadband", "winch-tracking")
 
@@ -58,15 +57,15 @@ def _energy(r) -> np.ndarray:
     for k in range(3):
         s = r[f"stretch{k + 1}"]
         e = e + 0.5 * c.k_tagline * np.where(s > 0, s, 0.0) ** 2
-        e = e + 0.5 * c.winch_J * r.states[:, dyn.Y_W + k] ** 2
+        e = e + 0.5 * c.winch_J * r.states[:, 7 + k] ** 2
     return e
 
 
 def _winch_work(r) -> np.ndarray:
     """Work of the winch torques minus friction, sum (tau - c q') q' integrated [J]."""
     c = r.config
-    power = sum((r[f"tau{k + 1}"] - c.winch_c * r.states[:, dyn.Y_W + k])
-                * r.states[:, dyn.Y_W + k] for k in range(3))
+    power = sum((r[f"tau{k + 1}"] - c.winch_c * r.states[:, 7 + k])
+                * r.states[:, 7 + k] for k in range(3))
     work = np.zeros_like(r.t)
     work[1:] = np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(r.t))
     return work
@@ -97,18 +96,14 @@ def test_slack_onset_matches_an_independent_event_located_solution():
     events = [ev for ev in r.law_report["slack_events"] if ev["tagline"] == "I"]
     assert events, "the case is built to go slack"
     # reference: SciPy DOP853 with its own root finding on the stretch of tagline I
-    problem, _ = build_problem(c, make_law("winch-tracking", c), FixedBase(), 3.0, 0.01)
-    obs = np.empty(dyn.N_OBS)
-    dy = np.empty(problem.y0.size)
-    base0 = problem.base_rows(np.array([0.0]))
+    problem, _, _ = build_problem(c, make_law("winch-tracking", c), FixedBase(), 3.0, 0.01)
+    row = problem.output_rows["stretch1"]
 
     def fun(t, y):
-        dyn.rhs(y, base0, 0, problem.params, problem.code, dy, obs)
-        return dy.copy()
+        return problem.evaluate(t, y)[0]
 
     def stretch1(t, y):
-        dyn.rhs(y, base0, 0, problem.params, problem.code, dy, obs)
-        return obs[dyn.OBS_STRETCH]
+        return problem.evaluate(t, y)[1][row]
 
     sol = solve_ivp(fun, (0.0, 3.0), problem.y0, method="DOP853", rtol=1e-10, atol=1e-12,
                     events=stretch1, max_step=1e-3)

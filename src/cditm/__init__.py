@@ -9,25 +9,20 @@ Retrofitted With Cable-Driven Inverted Tetrahedron Mechanism".
 >>> ds = result.to_xarray()
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("cditm")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0.0.0+unknown"
-
 from cditm import _jit_cache  # noqa: F401 - first: drops stale numba caches (see its doc)
+from cditm._version import __version__
 from cditm.config import PARAMS, Config, load_toml
 from cditm.errors import CditmError, ConfigError, SimulationError, StaticsError
 from cditm.excitation import Excitation, FixedBase, RegularMotion, ShipMotion
-from cditm.laws import law_names, make_law, register_law
+from cditm.laws import TensionLaw, law_names, make_law, register_law
+from cditm.mechanism import Mechanism, Tagline, load_mechanism
 from cditm.results import SimulationResult
 from cditm.simulate import simulate
 from cditm.statics import Statics, solve_statics
 
 __all__ = [
-    "PARAMS", "CditmError", "Config", "ConfigError", "Excitation", "FixedBase",
+    "PARAMS", "CditmError", "Config", "ConfigError", "Excitation", "FixedBase", "Mechanism",
     "RegularMotion", "ShipMotion", "SimulationError", "SimulationResult", "Statics",
-    "StaticsError", "__version__", "law_names", "load_toml", "make_law", "register_law",
-    "simulate", "solve_statics",
+    "StaticsError", "Tagline", "TensionLaw", "__version__", "law_names", "load_mechanism",
+    "load_toml", "make_law", "register_law", "simulate", "solve_statics",
 ]

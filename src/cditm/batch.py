@@ -21,8 +21,8 @@ Backends
 from __future__ import annotations
 
 import itertools
-import math
 import os
+import re
 import sys
 import time
 from collections.abc import Iterable, Sequence
@@ -32,12 +32,11 @@ from typing import Any
 
 import numpy as np
 
-from cditm import metrics
 from cditm.config import SPECS, Config, unknown_name_message
 from cditm.errors import CditmError, ConfigError, SimulationError
 from cditm.excitation import Excitation
 from cditm.laws import law_names
-from cditm.results import SWING, TENSIONS, VARIABLES
+from cditm.results import SWING
 from cditm.simulate import simulate
 
 BACKENDS = ("threads", "processes", "dask")
@@ -103,55 +102,7 @@ class _Outcome:
     metrics: dict[str, float]
     series: dict[str, np.ndarray] | None
     t: np.ndarray | None
-
-
-# summary entries that are not per-case metrics (or are taken by name above)
-_SUMMARY_SKIP = frozenset({"status", "message", "law", "excitation", "window_s",
-                           "samples_in_window", "warnings", "solver", "statics_N",
-                           "tension_N", *SWING})
-
-
-def _numeric_leaves(prefix: str, value: Any, row: dict[str, float]) -> None:
-    """Flatten the numeric leaves of a summary entry into ``prefix_key`` metrics."""
-    if isinstance(value, bool):
-        return
-    if isinstance(value, (int, float, np.integer, np.floating)) or value is None:
-        row[prefix] = value
-    elif isinstance(value, dict):
-        for key, item in value.items():
-            if key != "unit":
-                _numeric_leaves(f"{prefix}_{key}", item, row)
-
-
-def _metric_row(summary: dict[str, Any], result: Any = None) -> dict[str, float]:
-    """Per-case metrics: swing and tension extremes, then whatever else a law reports.
-
-    Besides the fixed swing and tension metrics, every numeric entry a law adds to the
-    summary (e.g. ``winch: {"power_W": {"max": ...}}`` -> ``winch_power_W_max``) and the
-    max/min/range/rms of every extra series it adds to the result are kept, so a sweep picks
-    up new laws' figures without knowing them.
-    """
-    row: dict[str, float] = {}
-    for name in SWING:
-        for key in ("max", "min", "range", "rms"):
-            row[f"{name}_{key}"] = summary[name][key]
-    for name, ext in summary["tension_N"].items():
-        row[f"{name}_min"], row[f"{name}_max"] = ext["min"], ext["max"]
-    for key, value in summary.items():
-        if key not in _SUMMARY_SKIP:
-            _numeric_leaves(key, value, row)
-    if result is not None:
-        mask = metrics.window_mask(result.t, *result.window)
-        for name, values in result.data.items():
-            if name in VARIABLES or f"{name}_max" in row:
-                continue
-            for key, value in metrics.signal_metrics(np.asarray(values)[mask]).items():
-                row[f"{name}_{key}"] = value
-        demand = result.tension_demand
-        row["tension_demand_min"] = (float(demand[mask].min()) if result.statics is not None
-                                     and demand.size and mask.any() else None)
-    row["wall_time_s"] = summary["solver"]["wall_time_s"]
-    return {k: (math.nan if v is None else float(v)) for k, v in row.items()}
+    units: dict[str, tuple[str, str]] | None = None
 
 
 def run_case(index: int, case: Case, options: dict[str, Any],
@@ -167,9 +118,9 @@ def run_case(index: int, case: Case, options: dict[str, Any],
         kind = "" if isinstance(exc, CditmError) else f"{type(exc).__name__}: "
         return _Outcome(index, STATUS_ERROR, f"{where}: {kind}{exc}", {}, None, None)
     series = dict(result.data) if keep_series else None
-    return _Outcome(index, result.status, result.message,
-                    _metric_row(result.summary(), result), series,
-                    result.t if keep_series else None)
+    return _Outcome(index, result.status, result.message, result.metrics().row(), series,
+                    result.t if keep_series else None,
+                    {n: result.units[n] for n in result.data} if keep_series else None)
 
 
 def require_complete(ds: Any, what: str) -> None:
@@ -342,7 +293,7 @@ def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[st
 
     import xarray as xr
 
-    from cditm.results import VARIABLES, package_version
+    from cditm.results import package_version
 
     n = len(items)
     done = [o for o in outcomes if o is not None]
@@ -350,7 +301,7 @@ def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[st
     # first case ran another law
     # (the fixed swing and tension columns always exist, even when every case failed)
     fixed = [f"{s}_{k}" for s in SWING for k in ("max", "min", "range", "rms")]
-    fixed += [f"{t}_{k}" for t in (*TENSIONS, "hoist_tension") for k in ("min", "max")]
+    fixed += [f"hoist_tension_{k}" for k in ("min", "max")]
     metric_names = list(dict.fromkeys([*fixed, *(k for o in done for k in o.metrics)]))
     data: dict[str, Any] = {}
     for name in metric_names:
@@ -375,12 +326,13 @@ def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[st
         t_full = max((o.t for o in done if o.t is not None), key=len)
         # the union of series over cases: a batch of several laws keeps each law's own series
         series_names = dict.fromkeys(k for o in done if o.series for k in o.series)
+        units = {k: v for o in done if o.units for k, v in o.units.items()}
         for name in series_names:
             block = np.full((n, t_full.size), np.nan)
             for o in done:
                 if o.series is not None and name in o.series:
                     block[o.index, :o.series[name].size] = o.series[name]
-            unit, long_name = VARIABLES.get(name, ("", name))
+            unit, long_name = units.get(name, ("", name))
             data[name] = (("case", "t"), block, {"units": unit, "long_name": long_name})
         coords["t"] = ("t", t_full, {"units": "s"})
     ds = xr.Dataset(data, coords=coords)
@@ -401,6 +353,6 @@ def _metric_unit(name: str) -> str:
         return "s"
     if name == "tension_demand_min":
         return "N"
-    if name.startswith(TENSIONS) or name.startswith("hoist"):
+    if re.match(r"T\d+_", name) or name.startswith("hoist"):
         return "N"
     return ""

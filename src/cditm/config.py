@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from cditm.errors import ConfigError
+from cditm.mechanism import Mechanism, is_mechanism_parameter
 
 INF = math.inf
 
@@ -222,8 +223,25 @@ class Config:
     psi_o0: float = 0.0
     dpsi_i0: float = 0.0
     dpsi_o0: float = 0.0
+    mechanism: Mechanism = Mechanism()  # noqa: RUF009 - frozen and hashable: safe to share
 
     def __post_init__(self) -> None:
+        self._check_numbers()
+        mech = self.mechanism
+        if isinstance(mech, dict):
+            mech = Mechanism.from_dict(mech)
+        if not isinstance(mech, Mechanism):
+            raise ConfigError(f"mechanism={mech!r} is neither a Mechanism nor a [mechanism] table")
+        object.__setattr__(self, "mechanism", mech)
+        attach = [(t.name, t.attach) for t in mech.taglines]
+        if mech.kind == "rbts":
+            attach = [("rbts", mech.rbts_attach)]
+        for name, a in attach:
+            if not a < self.L_PD:
+                raise ConfigError(f"tagline {name}: attach={a:g} m is out of range; allowed: "
+                                  f"[0, L_PD={self.L_PD:g}) m (along the hoist from the payload)")
+
+    def _check_numbers(self) -> None:
         for spec in PARAMS:
             value = getattr(self, spec.name)
             if value is None and spec.default is None:
@@ -252,19 +270,55 @@ class Config:
         return math.radians(getattr(self, name))
 
     def replace(self, **changes: Any) -> Config:
-        """A copy with ``changes`` applied (validated; unknown names rejected)."""
-        for name in changes:
-            if name not in SPECS:
-                raise ConfigError(unknown_name_message(name, SPECS))
-        return dataclasses.replace(self, **changes)
+        """A copy with ``changes`` applied (validated; unknown names rejected).
 
-    def as_dict(self) -> dict[str, float | None]:
-        """Plain ``{name: value}`` mapping in edge units (degrees for angles)."""
-        return {p.name: getattr(self, p.name) for p in PARAMS}
+        Besides the parameters of :data:`PARAMS` and ``mechanism``, the flat parameters of the
+        mechanism (``rbts_attach``, ``tagline2_z``, ...; :mod:`cditm.mechanism`) are accepted.
+        """
+        plain: dict[str, Any] = {}
+        mech_changes: dict[str, Any] = {}
+        for name, value in changes.items():
+            if name in SPECS or name == "mechanism":
+                plain[name] = value
+            elif is_mechanism_parameter(name):
+                mech_changes[name] = value
+            else:
+                raise ConfigError(unknown_name_message(name, SPECS))
+        if mech_changes:
+            mech = plain.get("mechanism", self.mechanism)
+            if isinstance(mech, dict):
+                mech = Mechanism.from_dict(mech)
+            plain["mechanism"] = mech.replace(**mech_changes)
+        return dataclasses.replace(self, **plain)
+
+    def get(self, name: str) -> Any:
+        """Value of a parameter of :data:`PARAMS` or of a flat mechanism parameter."""
+        if name in SPECS:
+            return getattr(self, name)
+        if is_mechanism_parameter(name):
+            return self.mechanism.get(name)
+        raise ConfigError(unknown_name_message(name, SPECS))
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain ``{name: value}`` mapping in edge units (degrees for angles).
+
+        The mechanism is a nested mapping under ``mechanism`` (as in the TOML section).
+        """
+        out: dict[str, Any] = {p.name: getattr(self, p.name) for p in PARAMS}
+        out["mechanism"] = self.mechanism.as_dict()
+        return out
 
 
 def parse_value(name: str, text: str) -> float | None:
     """Parse the textual value of parameter ``name`` (``auto``/``none`` for derived ones)."""
+    if is_mechanism_parameter(name):
+        if name.endswith(("_F_s", "_delta")) and not name.startswith("rbts_") \
+                and text.strip().lower() in ("auto", "none", ""):
+            return None
+        try:
+            return float(text)
+        except ValueError:
+            raise ConfigError(f"parameter {name}={text!r} is not a number") from None
     if name not in SPECS:
         raise ConfigError(unknown_name_message(name, SPECS))
     spec = SPECS[name]
@@ -336,10 +390,14 @@ def load_toml(path: str | Path, run_sections: tuple[str, ...] = ("run",)) -> Con
     """Build a :class:`Config` from a TOML file.
 
     The file holds parameters either at top level or in the sections ``[geometry]``,
-    ``[payload]``, ``[tension]``, ``[winch]``, ``[ship]`` and ``[initial]``; sections named in
+    ``[payload]``, ``[tension]``, ``[winch]``, ``[ship]`` and ``[initial]``, and optionally the
+    tagline mechanism in ``[mechanism]`` (:mod:`cditm.mechanism`); sections named in
     ``run_sections`` (solver settings, read by :func:`cditm.run.load_run_settings`) are
     skipped here.
     """
     data = read_toml(path)
-    params = {k: v for k, v in data.items() if k not in run_sections}
-    return Config(**_section_values(params, str(path)))
+    params = {k: v for k, v in data.items() if k not in (*run_sections, "mechanism")}
+    values = _section_values(params, str(path))
+    if "mechanism" in data:
+        values["mechanism"] = Mechanism.from_dict(data["mechanism"], f"{path}: [mechanism]")
+    return Config(**values)

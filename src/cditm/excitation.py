@@ -84,6 +84,10 @@ class FixedBase:
     def sample(self, t: np.ndarray) -> ShipMotion:
         return ShipMotion.zeros(t)
 
+    def harmonic(self) -> tuple[np.ndarray, float, np.ndarray]:
+        """Zero amplitudes: the solver's fused path (:meth:`RegularMotion.harmonic`)."""
+        return np.zeros(3), 0.0, np.zeros(3)
+
     def describe(self) -> dict[str, float | int | str]:
         return {"excitation": "fixed", "label": "fixed base (no ship motion)"}
 
@@ -132,6 +136,15 @@ class RegularMotion:
             motion.rates[:, k] = amp * w * c
             motion.accels[:, k] = -amp * w * w * s
         return motion
+
+    def harmonic(self) -> tuple[np.ndarray, float, np.ndarray]:
+        """Amplitudes [rad], angular frequency [rad/s] and phases [rad] of pitch, roll, yaw.
+
+        The solver computes the motion itself from these, fused with the base kinematics
+        (:func:`cditm.core.base.fill_rows_regular`), instead of calling :meth:`sample`.
+        """
+        return (np.array([self.pitch_amp, self.roll_amp, 0.0]), 2.0 * math.pi / self.period,
+                np.array([self.pitch_phase, self.roll_phase, 0.0]))
 
     def describe(self) -> dict[str, float | int | str]:
         deg = {k: round(math.degrees(getattr(self, k)), 12)

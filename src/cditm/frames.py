@@ -134,13 +134,19 @@ class CraneGeometry:
         return self.ship_offset + points @ rot("z", self.slew)
 
 
+def jib_axes(config: Config) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors of the main jib axis ``[cos theta2y, 0, sin theta2y]`` and the lateral
+    ``[0, 1, 0]``, crane frame (docs/model.md, "Anchor points")."""
+    th = config.rad("theta2y")
+    return np.array([np.cos(th), 0.0, np.sin(th)]), np.array([0.0, 1.0, 0.0])
+
+
 def crane_geometry(config: Config) -> CraneGeometry:
-    """Crane-frame points from the configuration (model.md section 2)."""
+    """Crane-frame points from the configuration (docs/model.md, "Anchor points")."""
     th = config.rad("theta2y")
     b1 = config.rad("beta1")
     b2 = config.rad("beta2")
-    j = np.array([np.cos(th), 0.0, np.sin(th)])  # jib axis
-    lat = np.array([0.0, 1.0, 0.0])  # lateral
+    j, lat = jib_axes(config)
     d = config.L_O2D * j
     e = config.L_O2E * j
     f = e + config.L_EF * np.array([np.cos(th - b1), 0.0, np.sin(th - b1)])

@@ -43,11 +43,33 @@ def time_where(t: np.ndarray, flag: np.ndarray) -> float:
     return float(np.sum(dt[flag[:-1]]))
 
 
-def intervals(t: np.ndarray, flag: np.ndarray) -> list[tuple[float, float]]:
-    """``(start, end)`` [s] of each run of consecutive samples where ``flag`` holds."""
+def runs(flag: np.ndarray) -> list[tuple[int, int]]:
+    """``(first, last)`` sample indices of each run of consecutive samples where ``flag`` holds."""
     if not flag.any():
         return []
     edges = np.diff(np.concatenate([[0], flag.astype(np.int8), [0]]))
     starts = np.flatnonzero(edges == 1)
     ends = np.flatnonzero(edges == -1) - 1
-    return [(float(t[a]), float(t[b])) for a, b in zip(starts, ends, strict=True)]
+    return [(int(a), int(b)) for a, b in zip(starts, ends, strict=True)]
+
+
+def intervals(t: np.ndarray, flag: np.ndarray) -> list[tuple[float, float]]:
+    """``(start, end)`` [s] of each run of consecutive samples where ``flag`` holds."""
+    return [(float(t[a]), float(t[b])) for a, b in runs(flag)]
+
+
+def crossing_time(t: np.ndarray, x: np.ndarray, i: int) -> float:
+    """Zero crossing of ``x`` between samples ``i`` and ``i + 1`` (linear interpolation) [s]."""
+    return float(t[i] + x[i] * (t[i + 1] - t[i]) / (x[i] - x[i + 1]))
+
+
+def upcrossing_times(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Times [s] where ``x`` crosses zero upward, interpolated linearly between samples."""
+    up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    return t[up] - x[up] * (t[up + 1] - t[up]) / (x[up + 1] - x[up])
+
+
+def mean_upcrossing_period(t: np.ndarray, x: np.ndarray) -> float:
+    """Mean interval between upward crossings of the mean of ``x`` [s]; NaN with fewer than 2."""
+    tc = upcrossing_times(t, x - np.mean(x)) if x.size else np.zeros(0)
+    return float(np.mean(np.diff(tc))) if tc.size >= 2 else float("nan")

@@ -71,13 +71,16 @@ def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
     ax_swing.set_ylabel("swing angle [deg]")
     ax_swing.grid(alpha=0.3)
     ax_swing.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
-    for name, label, style in (("T1", "T1 (tagline I)", "-"), ("T2", "T2 (tagline II)", "-"),
-                               ("T3", "T3 (tagline III)", "--")):
-        ax_tension.plot(t, result[name], lw=1.2, ls=style, label=label)
-    if result.statics is not None:
-        f2, d2 = result.statics.F_s[1], result.statics.delta[1]
-        ax_tension.axhspan(f2 - d2, f2 + d2, color="tab:orange", alpha=0.08,
-                           label="eq. 24 band of II")
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, name in enumerate(result.tagline_names):
+        colour = cycle[k % len(cycle)]
+        ax_tension.plot(t, result[f"T{k + 1}"], lw=1.2, color=colour,
+                        ls="--" if k == 2 and result.config.mechanism.kind == "cditm" else "-",
+                        label=f"T{k + 1} (tagline {name})")
+        if result.statics is not None:
+            f, d = result.statics.F_s[k], result.statics.delta[k]
+            ax_tension.axhspan(f - d, f + d, color=colour, alpha=0.08,
+                               label=f"eq. 24 band of {name}")
     for name, label in (("theta1x", "pitch theta1x"), ("theta1y", "roll theta1y"),
                         ("theta1z", "yaw theta1z")):
         if name in result.data:

@@ -1,9 +1,13 @@
-"""The result of a simulation: sampled variables, their units, metadata and a summary.
+"""The result of a simulation: sampled variables, their units, metadata, metrics and a summary.
 
 Variables are stored at the edge units they are written in (degrees for angles), under the
-names used in NetCDF and CSV output. :meth:`SimulationResult.to_xarray` gives an
-``xarray.Dataset`` with units in the attributes and the full configuration and package version
-in the global attributes.
+names used in NetCDF and CSV output; each is a view into the solver's output array, not a copy.
+Conventions familiar from ``scipy.integrate.solve_ivp`` and python-control hold too: ``t``,
+``y`` (states x time, SI), ``success``, ``status``, ``message``, ``state_labels`` and
+``output_labels`` with ``outputs`` (outputs x time). :meth:`SimulationResult.metrics` gives the
+typed metrics of the evaluation window, :meth:`~SimulationResult.summary` their JSON view, and
+:meth:`~SimulationResult.to_xarray` an ``xarray.Dataset`` with units in the attributes and the
+full configuration and package version in the global attributes.
 """
 
 from __future__ import annotations
@@ -16,25 +20,20 @@ from typing import Any
 import numpy as np
 
 from cditm import metrics
+from cditm._version import __version__
 from cditm.config import Config
-from cditm.statics import TAGLINES, Statics
+from cditm.statics import Statics
 
-# name: (unit, description)
+# name: (unit, description) of the core outputs; taglines' and laws' are added per run
 VARIABLES: dict[str, tuple[str, str]] = {
     "psi_i": ("deg", "in-plane swing, crane frame (eq. 1; what a jib encoder measures)"),
     "psi_o": ("deg", "out-of-plane swing, crane frame (eq. 1)"),
     "psi_i_inertial": ("deg", "in-plane swing against the true vertical (eq. 13)"),
     "psi_o_inertial": ("deg", "out-of-plane swing against the true vertical (eq. 13)"),
-    "T1": ("N", "tension of tagline I (P to F)"),
-    "T2": ("N", "tension of tagline II (P to N)"),
-    "T3": ("N", "tension of tagline III (P to S)"),
     "hoist_tension": ("N", "tension of the hoist cable PD"),
     "x_P": ("m", "payload position x0, inertial frame (eq. 6)"),
     "y_P": ("m", "payload position y0, inertial frame (eq. 7)"),
     "z_P": ("m", "payload position z0, inertial frame (eq. 8)"),
-    "L_PF": ("m", "length of tagline I (eq. 9)"),
-    "L_PN": ("m", "length of tagline II"),
-    "L_PS": ("m", "length of tagline III"),
     "theta1x": ("deg", "ship pitch"),
     "theta1y": ("deg", "ship roll"),
     # written only when the excitation has them (irregular or recorded motion):
@@ -43,16 +42,92 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "surge": ("m", "ship origin translation along y0 (the ship's long axis at zero yaw)"),
     "heave": ("m", "ship origin translation along z0 (up)"),
 }
+OPTIONAL = ("theta1z", "sway", "surge", "heave")
 SWING = ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial")
 MIN_WINDOW_SAMPLES = 10
-TENSIONS = ("T1", "T2", "T3")
+TENSIONS = ("T1", "T2", "T3")  # the CDITM's; other mechanisms have T1..Tn
+
+
+def tension_names(n_lines: int) -> tuple[str, ...]:
+    """Output names of the tagline tensions, in tagline order."""
+    return tuple(f"T{k + 1}" for k in range(n_lines))
 
 
 def package_version() -> str:
     """Installed version of cditm."""
-    from cditm import __version__
-
     return __version__
+
+
+@dataclass(frozen=True)
+class SwingMetrics:
+    """Metrics of one swing angle over the evaluation window [deg]."""
+
+    max: float
+    min: float
+    range: float
+    rms: float
+
+    @property
+    def peak(self) -> float:
+        """Peak magnitude ``max(|max|, |min|)`` [deg]."""
+        return max(abs(self.max), abs(self.min))
+
+
+@dataclass(frozen=True)
+class RunMetrics:
+    """Typed metrics of a run over its evaluation window (what batches, sizing and the CLI read).
+
+    Attributes
+    ----------
+    swing : dict of str to SwingMetrics
+        ``psi_i, psi_o`` (crane frame) and ``psi_i_inertial, psi_o_inertial`` [deg].
+    tensions : dict of str to (float, float)
+        ``(min, max)`` [N] of every tagline tension and of ``hoist_tension``.
+    demand_min : float or None
+        Lowest tension any law demanded before clamping at zero [N] (None without taglines).
+    extras : dict of str to float
+        The law's figures (its report's numeric leaves, e.g. ``winch_duty_I_power_W_peak``) and
+        max/min/range/rms of the law's output series.
+    samples : int
+        Samples in the window.
+    window : tuple of float
+        ``(start, end)`` [s].
+    wall_time_s : float
+        Solver wall time [s].
+    """
+
+    swing: dict[str, SwingMetrics]
+    tensions: dict[str, tuple[float, float]]
+    demand_min: float | None
+    extras: dict[str, float]
+    samples: int
+    window: tuple[float, float]
+    wall_time_s: float
+
+    def row(self) -> dict[str, float]:
+        """Flat ``{name: value}``: ``psi_i_max``, ..., ``T1_min``, ``T1_max``, ..., extras."""
+        out: dict[str, float] = {}
+        for name, m in self.swing.items():
+            out |= {f"{name}_max": m.max, f"{name}_min": m.min, f"{name}_range": m.range,
+                    f"{name}_rms": m.rms}
+        for name, (lo, hi) in self.tensions.items():
+            out[f"{name}_min"], out[f"{name}_max"] = lo, hi
+        out["tension_demand_min"] = math.nan if self.demand_min is None else self.demand_min
+        out |= self.extras
+        out["wall_time_s"] = self.wall_time_s
+        return out
+
+
+def numeric_leaves(prefix: str, value: Any, out: dict[str, float]) -> None:
+    """Flatten the numeric leaves of a nested report into ``prefix_key`` entries."""
+    if isinstance(value, bool):
+        return
+    if isinstance(value, (int, float, np.integer, np.floating)) or value is None:
+        out[prefix] = math.nan if value is None else float(value)
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            if key != "unit":
+                numeric_leaves(f"{prefix}_{key}", item, out)
 
 
 @dataclass(frozen=True)
@@ -64,17 +139,18 @@ class SimulationResult:
     t : ndarray, shape (n,)
         Output times [s].
     data : dict of str to ndarray
-        Variables of :data:`VARIABLES` (and any a law adds), each shape (n,), edge units.
+        Output variables, each shape (n,), edge units: :data:`VARIABLES`, the tensions
+        ``T1..Tn`` [N] and lengths of the taglines [m], and any the law adds.
     units : dict of str to (str, str)
         Unit and description of each variable.
     config : Config
-        The configuration simulated.
+        The configuration simulated (mechanism included).
     law : dict
         Tension law description.
     excitation : dict
         Ship motion description (includes the seed of a random one).
     statics : Statics or None
-        Pre-tensions used (``None`` without taglines).
+        Pre-tensions and rest pose used (``None`` for a law without taglines).
     status : int
         0 finished, otherwise stopped early (see ``message``).
     message : str
@@ -82,15 +158,22 @@ class SimulationResult:
     solver : dict
         Integration method and settings.
     window : tuple of float
-        Evaluation window ``(start, end)`` [s] of the summary metrics.
-    tension_demand : ndarray, shape (n, 3)
-        Tensions the law asked for before clamping at zero [N] (negative: the tagline would
-        have had to push).
-    states : ndarray, shape (n, n_state)
-        Raw solver state at ``t``: inertial swing [rad], its rates [rad/s], law states (SI).
+        Evaluation window ``(start, end)`` [s] of the metrics.
+    y : ndarray, shape (n_state, n)
+        Solver state at ``t`` (as ``solve_ivp``'s ``y``): inertial swing [rad], its rates
+        [rad/s], law states (SI; :attr:`state_labels`).
+    demand : ndarray, shape (n_lines, n)
+        Tensions the law asked for before clamping at zero [N] (negative: a push).
+    tagline_names : tuple of str
+        Tagline labels in order (T1 is the first).
+    length_names : tuple of str
+        Output names of the tagline lengths, in tagline order.
+    state_labels : tuple of str
+        Names of the rows of ``y``.
     law_report : dict
-        What a law with states reports (winch laws: band adherence, winch duty and slack
-        events, :func:`cditm.winch.winch_report`); empty for the ideal laws.
+        What the law reports (winch laws: band adherence, winch duty, slack events).
+    tension_law : TensionLaw
+        The law object.
     """
 
     t: np.ndarray
@@ -104,9 +187,13 @@ class SimulationResult:
     message: str
     solver: dict[str, Any]
     window: tuple[float, float]
-    tension_demand: np.ndarray = field(repr=False)
-    states: np.ndarray = field(repr=False)
+    y: np.ndarray = field(repr=False)
+    demand: np.ndarray = field(repr=False)
+    tagline_names: tuple[str, ...] = ()
+    length_names: tuple[str, ...] = ()
+    state_labels: tuple[str, ...] = ()
     law_report: dict[str, Any] = field(default_factory=dict, repr=False)
+    tension_law: Any = field(default=None, repr=False)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "t":
@@ -117,6 +204,26 @@ class SimulationResult:
     def success(self) -> bool:
         """Whether the run reached ``t_end``."""
         return self.status == 0
+
+    @property
+    def states(self) -> np.ndarray:
+        """The state as rows per time, shape (n, n_state) (the transpose of :attr:`y`)."""
+        return self.y.T
+
+    @property
+    def tension_demand(self) -> np.ndarray:
+        """Demanded tensions as rows per time, shape (n, n_lines) [N]."""
+        return self.demand.T
+
+    @property
+    def output_labels(self) -> tuple[str, ...]:
+        """Names of the output variables, in the order of :attr:`outputs`."""
+        return tuple(self.data)
+
+    @property
+    def outputs(self) -> np.ndarray:
+        """Output variables stacked, shape (n_outputs, n), edge units (a new array)."""
+        return np.array([self.data[name] for name in self.data])
 
     def window_warnings(self, samples: int) -> list[str]:
         """A line when the evaluation window holds too few samples for its metrics to mean much.
@@ -136,9 +243,8 @@ class SimulationResult:
     def tension_warnings(self) -> list[str]:
         """Lines on tensions the model cannot deliver: never silent.
 
-        Pre-tensions set by hand that do not balance the payload at rest; a hoist that would
-        have to push; one line per tagline whose law demanded a negative (pushing) tension, or,
-        for the winch laws, per tagline that went slack (from the interpolated slack events).
+        Pre-tensions set by hand that do not hold the payload plumb; a hoist that would have to
+        push; and the law's own lines (demands below zero, or winch slack events).
         """
         lines = []
         balance = self.statics.balance_warning() if self.statics is not None else None
@@ -153,53 +259,66 @@ class SimulationResult:
                 f"down to {hoist[k]:.4g} N at t={self.t[k]:.3g} s); an inextensible cable "
                 f"cannot push, so the results from then on are not physical"
             )
-        if self.law_report:
-            from cditm.winch import slack_warnings
-
-            return lines + slack_warnings(self.law_report)
-        for k in range(3):
-            spans = metrics.intervals(self.t, self.tension_demand[:, k] < 0.0)
-            if spans:
-                total = metrics.time_where(self.t, self.tension_demand[:, k] < 0.0)
-                first = spans[0]
-                lines.append(
-                    f"tagline {TAGLINES[k]}: the law asked for a negative tension (a push) "
-                    f"during {total:.3g} s in {len(spans)} interval(s), first at "
-                    f"t={first[0]:.3g}-{first[1]:.3g} s; the tension was held at 0 (slack)"
-                )
+        if self.tension_law is not None:
+            lines += self.tension_law.warnings(self)
         return lines
+
+    def metrics(self) -> RunMetrics:
+        """Typed metrics over the evaluation window."""
+        mask = metrics.window_mask(self.t, *self.window)
+        swing = {name: SwingMetrics(**metrics.signal_metrics(self.data[name][mask]))
+                 for name in SWING}
+        tensions = {}
+        for name in (*tension_names(len(self.tagline_names)), "hoist_tension"):
+            m = metrics.extremes(self.data[name][mask])
+            tensions[name] = (m["min"], m["max"])
+        demand_min = None
+        if self.statics is not None and self.demand.size and mask.any():
+            demand_min = float(self.demand[:, mask].min())
+        extras: dict[str, float] = {}
+        if self.law_report and self.tension_law is not None:
+            numeric_leaves(self.tension_law.report_key, self.law_report, extras)
+        law_series = [n for n in self.data if n not in VARIABLES and n not in tensions
+                      and n not in self.length_names]
+        for name in law_series:
+            for key, value in metrics.signal_metrics(self.data[name][mask]).items():
+                extras[f"{name}_{key}"] = value
+        return RunMetrics(swing, tensions, demand_min, extras, int(mask.sum()), self.window,
+                          float(self.solver.get("wall_time_s", math.nan)))
 
     def summary(self) -> dict[str, Any]:
         """Metrics over the evaluation window, with status and settings (JSON-ready)."""
-        mask = metrics.window_mask(self.t, *self.window)
+        m = self.metrics()
         out: dict[str, Any] = {
             "status": "finished" if self.success else "stopped",
             "message": self.message,
             "law": self.law,
+            "mechanism": self.config.mechanism.kind,
+            "taglines": list(self.tagline_names),
             "excitation": self.excitation,
             "window_s": list(self.window),
-            "samples_in_window": int(mask.sum()),
+            "samples_in_window": m.samples,
         }
-        for name in SWING:
-            out[name] = metrics.signal_metrics(self.data[name][mask])
-            out[name]["unit"] = "deg"
-        out["tension_N"] = {
-            name: metrics.extremes(self.data[name][mask]) for name in (*TENSIONS, "hoist_tension")
-        }
+        for name, s in m.swing.items():
+            out[name] = {"max": s.max, "min": s.min, "range": s.range, "rms": s.rms,
+                         "unit": "deg"}
+        out["tension_N"] = {name: {"min": lo, "max": hi} for name, (lo, hi) in m.tensions.items()}
         if self.statics is not None:
             out["statics_N"] = self.statics.as_dict()
-        if self.law_report:
-            out["winch"] = self.law_report
-        out["warnings"] = self.window_warnings(int(mask.sum())) + self.tension_warnings()
+        if self.law_report and self.tension_law is not None:
+            out[self.tension_law.report_key] = self.law_report
+        out["warnings"] = self.window_warnings(m.samples) + self.tension_warnings()
         out["solver"] = self.solver
         return json_ready(out)
 
     def attributes(self) -> dict[str, str | float | int]:
         """Global attributes written to every output file."""
         return {
-            "title": "cditm simulation of an offshore crane with a CDITM",
+            "title": "cditm simulation of an offshore crane with tagline anti-swing",
             "cditm_version": package_version(),
             "config": json.dumps(self.config.as_dict()),
+            "mechanism": self.config.mechanism.kind,
+            "taglines": json.dumps(list(self.tagline_names)),
             "law": json.dumps(self.law),
             "excitation": json.dumps(self.excitation),
             "statics": json.dumps(self.statics.as_dict() if self.statics else None),
@@ -219,12 +338,11 @@ class SimulationResult:
             name: ("t", values, {"units": self.units[name][0], "long_name": self.units[name][1]})
             for name, values in self.data.items()
         }
-        ds = xr.Dataset(
+        return xr.Dataset(
             variables,
             coords={"t": ("t", self.t, {"units": "s", "long_name": "time"})},
             attrs=self.attributes(),
         )
-        return ds
 
 
 def json_ready(value: Any) -> Any:

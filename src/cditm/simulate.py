@@ -2,45 +2,82 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import numbers
 import time
 from typing import Any
 
 import numpy as np
 
-from cditm import dynamics as dyn
 from cditm.config import Config
+from cditm.core.layout import (
+    CORE_NAMES,
+    L_ARM,
+    L_DELTA,
+    L_FS,
+    L_LEVER,
+    L_REST,
+    LINE_W,
+    M_G,
+    M_L,
+    M_M,
+    M_N,
+    M_PSI_I_LIMIT,
+    M_PSI_O_LIMIT,
+    N_CORE,
+    N_MODEL,
+)
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation, RegularMotion
-from cditm.frames import crane_geometry
-from cditm.kinematics import (
-    BASE_ANCHORS,
-    BASE_D,
-    packed_base_rows,
-    swing_angles,
-    swing_unit_vector,
-)
-from cditm.laws import TensionLaw, law_statics, make_law, pack_parameters
-from cditm.results import VARIABLES, SimulationResult
+from cditm.frames import crane_geometry, rot
+from cditm.kinematics import swing_unit_vector
+from cditm.laws import TensionLaw, make_law
+from cditm.mechanism import Mechanism, MechanismGeometry, load_mechanism, resolve
+from cditm.results import OPTIONAL, VARIABLES, SimulationResult, tension_names
 from cditm.solvers import SCIPY_METHODS, Problem, Trajectory, solve_rk4, solve_scipy
-from cditm.winch import winch_report, winch_variables
+from cditm.statics import Statics, solve_statics
 
 METHODS = ("rk4", *SCIPY_METHODS)
 DEFAULT_PSI_O_LIMIT_DEG = 85.0
+DEFAULT_PSI_I_LIMIT_DEG = 85.0
+MEMORY_BUDGET = 4 * 2**30  # bytes of output series a run may hold in memory
 
 
-def initial_state(config: Config, law: TensionLaw, statics: Any, base0: np.ndarray) -> np.ndarray:
-    """Initial inertial swing [rad, rad/s] from the configuration, then the law's states.
+def with_mechanism(config: Config, mechanism: Mechanism | str | None) -> Config:
+    """``config`` with ``mechanism`` (an object, a kind name or a TOML file) if given."""
+    if mechanism is None:
+        return config
+    if not isinstance(mechanism, Mechanism):
+        mechanism = load_mechanism(mechanism)
+    return config.replace(mechanism=mechanism)
 
-    By default the payload hangs plumb below the jib tip and moves with it (model.md
-    section 6). The law's states start from the tagline lengths at t = 0 [m], computed from
-    ``base0``, the packed base motion at t = 0 (a winch starts holding its pre-tension there).
+
+def tagline_table(config: Config, geo: MechanismGeometry, statics: Statics | None
+                  ) -> np.ndarray:
+    """The kernel's tagline table (:mod:`cditm.core.layout`) for the resolved mechanism."""
+    lines = np.zeros((geo.n_lines, LINE_W))
+    arm = config.L_PD - geo.attach
+    lines[:, L_ARM] = arm
+    lines[:, L_LEVER] = arm / config.L_PD
+    if statics is not None:
+        lines[:, L_FS] = statics.F_s
+        lines[:, L_DELTA] = statics.delta
+        lines[:, L_REST] = statics.lengths
+    return lines
+
+
+def initial_swing(config: Config, statics: Statics | None) -> np.ndarray:
+    """Initial inertial swing ``[psi_i, psi_o, psi_i', psi_o']`` [rad, rad/s].
+
+    The rest pose of the statics (plumb below the jib tip when the taglines balance) plus the
+    configured ``psi_i0, psi_o0``, rates as configured (default 0: the payload moves with the jib
+    tip; docs/model.md section 6).
     """
     swing = np.array([config.rad(n) for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")])
-    payload = base0[BASE_D] + config.L_PD * swing_unit_vector(swing[0], swing[1])
-    anchors = base0[BASE_ANCHORS].reshape(3, 3)
-    lengths0 = np.linalg.norm(anchors - payload, axis=1)
-    return np.concatenate([swing, law.initial_states(statics, lengths0)])
+    if statics is not None:
+        swing[:2] += statics.rest_pose
+    return swing
 
 
 def build_problem(
@@ -50,27 +87,52 @@ def build_problem(
     t_end: float,
     sample_dt: float,
     psi_o_limit_deg: float = DEFAULT_PSI_O_LIMIT_DEG,
-) -> tuple[Problem, Any]:
+    psi_i_limit_deg: float = DEFAULT_PSI_I_LIMIT_DEG,
+) -> tuple[Problem, Statics | None, MechanismGeometry]:
     """The initial-value problem for ``config`` under ``law`` and ``excitation``."""
-    _check_positive("t_end", t_end, "s")
-    _check_positive("sample_dt", sample_dt, "s")
-    if not 0.0 < psi_o_limit_deg < 90.0:
-        raise ConfigError(f"psi_o_limit={psi_o_limit_deg!r} deg must be in (0, 90) deg")
-    statics = law_statics(config, law)
-    geometry = crane_geometry(config)
-    base0 = packed_base_rows(geometry, excitation.sample(np.zeros(1)))[0]
+    t_end = check_positive("t_end", t_end, "s")
+    sample_dt = check_positive("sample_dt", sample_dt, "s")
+    for name, value in (("psi_o_limit", psi_o_limit_deg), ("psi_i_limit", psi_i_limit_deg)):
+        if not 0.0 < value < 90.0:
+            raise ConfigError(f"{name}={value!r} deg must be in (0, 90) deg")
+    geo = resolve(config)
+    statics = solve_statics(config) if law.uses_taglines and geo.n_lines else None
+    crane = crane_geometry(config)
+    ship_points = np.ascontiguousarray(crane.to_ship(np.vstack([crane.D[None, :],
+                                                                geo.anchors])))
+    n_lines = geo.n_lines
+    model = np.zeros(N_MODEL)
+    model[M_L], model[M_M], model[M_G], model[M_N] = config.L_PD, config.m_P, config.g, n_lines
+    model[M_PSI_O_LIMIT] = math.radians(psi_o_limit_deg)
+    model[M_PSI_I_LIMIT] = math.radians(psi_i_limit_deg)
+    lines = tagline_table(config, geo, statics)
+    swing = initial_swing(config, statics)
     problem = Problem(
-        geometry=geometry,
-        excitation=excitation,
-        params=pack_parameters(config, statics, law),
-        code=law.code,
-        y0=initial_state(config, law, statics, base0),
-        t_end=float(t_end),
-        sample_dt=float(sample_dt),
-        psi_o_limit=math.radians(psi_o_limit_deg),
+        law=law, excitation=excitation, ship_points=ship_points,
+        slew=np.ascontiguousarray(rot("z", crane.slew)), model=model, lines=lines,
+        lp=np.ascontiguousarray(law.law_parameters(statics), dtype=float),
+        y0=swing, t_end=t_end, sample_dt=sample_dt, n_rows=0,
     )
+    base0 = problem.base_rows(0, 0.0, 1)[0]
+    law_y0 = law.initial_states(statics, _lengths_at(base0, swing, lines, config, n_lines))
+    y0 = np.concatenate([swing, law_y0])
+    rows, _ = output_layout(law, geo, y0.size)
+    n_rows = y0.size + N_CORE + 3 * n_lines + len(law.output_variables(geo.names))
+    problem = dataclasses.replace(problem, y0=y0, n_rows=n_rows, output_rows=rows)
     _ = problem.n_samples  # validates t_end against sample_dt before any work
-    return problem, statics
+    return problem, statics, geo
+
+
+def _lengths_at(base0: np.ndarray, swing: np.ndarray, lines: np.ndarray, config: Config,
+                n_lines: int) -> np.ndarray:
+    """Tagline lengths [m] at t = 0 from the base row and the initial swing."""
+    from cditm.core.layout import B_D, B_LINE_W, B_LINES
+
+    u = swing_unit_vector(swing[0], swing[1])
+    q = base0[B_D:B_D + 3] + lines[:, L_ARM, None] * u
+    anchors = np.array([base0[B_LINES + B_LINE_W * k:B_LINES + B_LINE_W * k + 3]
+                        for k in range(n_lines)]).reshape(n_lines, 3)
+    return np.linalg.norm(anchors - q, axis=1)
 
 
 def simulate(
@@ -79,6 +141,7 @@ def simulate(
     t_end: float = 30.0,
     *,
     excitation: Excitation | None = None,
+    mechanism: Mechanism | str | None = None,
     sample_dt: float = 0.01,
     method: str = "rk4",
     dt: float | None = None,
@@ -86,13 +149,14 @@ def simulate(
     atol: float = 1e-11,
     window_start: float | None = None,
     psi_o_limit_deg: float = DEFAULT_PSI_O_LIMIT_DEG,
+    psi_i_limit_deg: float = DEFAULT_PSI_I_LIMIT_DEG,
 ) -> SimulationResult:
-    """Simulate the crane with CDITM.
+    """Simulate the crane with its tagline mechanism.
 
     Parameters
     ----------
     config : Config, optional
-        Model parameters (default: Table 1).
+        Model parameters, mechanism included (default: Table 1 with the CDITM).
     law : str or TensionLaw
         Tension law: ``"none"``, ``"constant"``, ``"damping"`` (eq. 24), ``"winch"`` (=
         ``"winch-deadband"``), ``"winch-tracking"`` (eqs. 22-23) or a law object.
@@ -100,6 +164,9 @@ def simulate(
         Duration [s].
     excitation : Excitation, optional
         Ship motion; default the regular roll/pitch of ``config``.
+    mechanism : Mechanism or str, optional
+        Overrides ``config.mechanism``: an object, ``"cditm"``, ``"rbts"``, ``"none"`` or a TOML
+        file with a ``[mechanism]`` section.
     sample_dt : float
         Output interval [s].
     method : str
@@ -110,8 +177,8 @@ def simulate(
         Tolerances of the SciPy methods.
     window_start : float, optional
         Start of the evaluation window [s]; default one excitation period (0 without one).
-    psi_o_limit_deg : float
-        The run stops if the inertial out-of-plane swing passes this [deg].
+    psi_o_limit_deg, psi_i_limit_deg : float
+        The run stops if the inertial out-of-plane or in-plane swing passes these [deg].
 
     Returns
     -------
@@ -119,15 +186,26 @@ def simulate(
         ``status`` 0 if ``t_end`` was reached; otherwise ``message`` says when and why it
         stopped and the result holds the motion up to then.
     """
-    config = config or Config()
+    config = with_mechanism(config or Config(), mechanism)
     law = make_law(law, config)
     excitation = excitation or RegularMotion.from_config(config)
     if method not in METHODS:
         raise ConfigError(f"method={method!r} is not one of {', '.join(METHODS)}")
-    problem, statics = build_problem(config, law, excitation, t_end, sample_dt, psi_o_limit_deg)
+    problem, statics, geo = build_problem(config, law, excitation, t_end, sample_dt,
+                                          psi_o_limit_deg, psi_i_limit_deg)
+    t_end = problem.t_end
+    needed = problem.n_rows * 8 * (problem.n_samples + 1)
+    if needed > MEMORY_BUDGET:
+        raise ConfigError(
+            f"t_end={t_end:g} s at sample_dt={problem.sample_dt:g} s gives {problem.n_samples:.3g}"
+            f" output samples ({needed / 2**30:.3g} GiB); allowed: at most "
+            f"{MEMORY_BUDGET / 2**30:g} GiB in memory (raise sample_dt, shorten t_end, or "
+            f"stream to a file with cditm.stream.simulate_to_netcdf / cditm simulate --out "
+            f"FILE.nc)")
     if window_start is None:
         window_start = min(excitation.period or 0.0, t_end)
-    if not 0.0 <= window_start <= t_end:
+    window_start = check_nonnegative("window_start", window_start, "s")
+    if window_start > t_end:
         raise ConfigError(f"window_start={window_start!r} s must be in [0, t_end={t_end:g}] s")
     started = time.perf_counter()
     if method == "rk4":
@@ -135,67 +213,76 @@ def simulate(
     else:
         traj = solve_scipy(problem, method=method, rtol=rtol, atol=atol)
     solver = dict(traj.solver, wall_time_s=time.perf_counter() - started)
-    return assemble_result(config, law, excitation, statics, problem, traj, solver,
-                           (float(window_start), float(t_end)))
+    return assemble_result(config, law, excitation, statics, geo, problem, traj, solver,
+                           (window_start, t_end))
+
+
+def output_layout(law: TensionLaw, geo: MechanismGeometry, n_state: int
+                  ) -> tuple[dict[str, int], dict[str, tuple[str, str]]]:
+    """Row of every output variable in the solver's array, and its unit and description."""
+    n = geo.n_lines
+    rows = {name: n_state + i for i, name in enumerate(CORE_NAMES)}
+    units = {name: VARIABLES[name] for name in CORE_NAMES}
+    for k, name in enumerate(geo.names):
+        t, length = tension_names(n)[k], geo.length_names[k]
+        rows[t] = n_state + N_CORE + k
+        rows[length] = n_state + N_CORE + n + k
+        units[t] = ("N", f"tension of tagline {name}")
+        units[length] = ("m", f"length of tagline {name} (eq. 9, at its attachment point)")
+    col = n_state + N_CORE + 3 * n
+    for i, (name, unit, text) in enumerate(law.output_variables(geo.names)):
+        rows[name] = col + i
+        units[name] = (unit, text)
+    return rows, units
 
 
 def assemble_result(
     config: Config,
     law: TensionLaw,
     excitation: Excitation,
-    statics: Any,
+    statics: Statics | None,
+    geo: MechanismGeometry,
     problem: Problem,
     traj: Trajectory,
     solver: dict[str, Any],
     window: tuple[float, float],
 ) -> SimulationResult:
-    """Convert a trajectory to output variables (degrees, crane and inertial swing)."""
-    t = traj.t
-    obs = traj.obs
-    inert_i, inert_o = swing_angles(swing_unit_vector(traj.states[:, 0], traj.states[:, 1]))
-    data = {
-        "psi_i": np.degrees(obs[:, dyn.OBS_PSI_CRANE]),
-        "psi_o": np.degrees(obs[:, dyn.OBS_PSI_CRANE + 1]),
-        "psi_i_inertial": np.degrees(inert_i),
-        "psi_o_inertial": np.degrees(inert_o),
-        "T1": obs[:, dyn.OBS_T],
-        "T2": obs[:, dyn.OBS_T + 1],
-        "T3": obs[:, dyn.OBS_T + 2],
-        "hoist_tension": obs[:, dyn.OBS_HOIST],
-        "x_P": obs[:, dyn.OBS_P],
-        "y_P": obs[:, dyn.OBS_P + 1],
-        "z_P": obs[:, dyn.OBS_P + 2],
-        "L_PF": obs[:, dyn.OBS_LENGTH],
-        "L_PN": obs[:, dyn.OBS_LENGTH + 1],
-        "L_PS": obs[:, dyn.OBS_LENGTH + 2],
-        "theta1x": np.degrees(obs[:, dyn.OBS_SHIP_ANGLES]),
-        "theta1y": np.degrees(obs[:, dyn.OBS_SHIP_ANGLES + 1]),
-    }
-    yaw = obs[:, dyn.OBS_SHIP_ANGLES + 2]
-    if np.any(yaw):
-        data["theta1z"] = np.degrees(yaw)
-    for k, name in enumerate(("sway", "surge", "heave")):
-        origin = obs[:, dyn.OBS_ORIGIN + k]
-        if np.any(origin):
-            data[name] = origin.copy()
-    data = {k: v + 0.0 for k, v in data.items()}  # no negative zeros in the output
-    units = dict(VARIABLES)
-    window = (window[0], min(window[1], float(t[-1])))
-    report: dict[str, Any] = {}
-    if problem.code >= dyn.LAW_WINCH_DEADBAND:
-        extra, extra_units = winch_variables(traj.states, obs, float(problem.params[dyn.W_R]))
-        data |= extra
-        units |= extra_units
-        report = winch_report(t, data, statics, window)
-    return SimulationResult(
-        t=t, data=data, units=units, config=config, law=law.describe(), law_report=report,
+    """Views of the trajectory's rows as named output variables (no copies)."""
+    out = traj.out
+    n_state = problem.y0.size
+    _, units = output_layout(law, geo, n_state)
+    data = {name: out[row] for name, row in problem.output_rows.items()
+            if name not in OPTIONAL or np.any(out[row])}
+    n = geo.n_lines
+    demand = out[n_state + N_CORE + 2 * n:n_state + N_CORE + 3 * n]
+    labels = ("psi_i", "psi_o", "dpsi_i", "dpsi_o",
+              *(name for name, _ in law.state_names(geo.names)))
+    window = (window[0], min(window[1], float(traj.t[-1])))
+    result = SimulationResult(
+        t=traj.t, data=data, units=units, config=config, law=law.describe(),
         excitation=excitation.describe(), statics=statics, status=traj.status,
-        message=traj.message, solver=solver, window=window,
-        tension_demand=obs[:, dyn.OBS_DEMAND:dyn.OBS_DEMAND + 3].copy(),
-        states=traj.states,
+        message=traj.message, solver=solver, window=window, y=out[:n_state], demand=demand,
+        tagline_names=geo.names, length_names=geo.length_names, state_labels=labels,
+        tension_law=law,
     )
+    report = law.report(result)
+    if report:
+        object.__setattr__(result, "law_report", report)
+    return result
 
 
-def _check_positive(name: str, value: float, unit: str) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+def check_positive(name: str, value: Any, unit: str) -> float:
+    """``value`` as a float, if a finite real number > 0; one-line error otherwise."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+            or not (math.isfinite(float(value)) and float(value) > 0):
         raise ConfigError(f"{name}={value!r} {unit} must be finite and > 0")
+    return float(value)
+
+
+def check_nonnegative(name: str, value: Any, unit: str) -> float:
+    """``value`` as a float, if a finite real number >= 0; one-line error otherwise."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+            or not (math.isfinite(float(value)) and float(value) >= 0):
+        raise ConfigError(f"{name}={value!r} {unit} must be finite and >= 0")
+    return float(value)
+

@@ -33,7 +33,6 @@ import numpy as np
 from cditm.config import Config
 from cditm.errors import CditmError, ConfigError
 from cditm.excitation import RegularMotion
-from cditm.statics import TAGLINES
 
 
 @dataclass(frozen=True)
@@ -310,7 +309,7 @@ def format_report(rep: dict[str, Any]) -> str:
                      f"{'line [m/s]':>16}{'power [W]':>16}")
         lines.append(f"{'':<8}" + "".join(f"{'peak':>9}{'rms':>9}" for _ in range(2))
                      + "".join(f"{'peak':>8}{'rms':>8}" for _ in range(2)))
-        for name in TAGLINES:
+        for name in d["duty"]:
             u = d["duty"][name]
             lines.append(
                 f"{name:<8}{u['torque_Nm']['peak']:>9.3f}{u['torque_Nm']['rms']:>9.3f}"

@@ -1,13 +1,29 @@
-"""Static pre-tensions of the taglines (eq. 24's F_is; model.md section 5).
+"""Static pre-tensions and the rest pose, any tagline mechanism (eq. 24's F_is; docs/model.md
+section 5).
 
-With the ship at rest and the hoist cable vertical, the horizontal components of the three
-tagline forces must cancel. Given ``F1s``, this fixes ``F2s`` and ``F3s`` (a 2 x 2 linear
-system); the thresholds follow by the same ratio, ``delta_k = delta1 F_ks / F1s``. The hoist
-carries the rest of the weight. Values set explicitly in the configuration are kept as given.
+With the ship at rest, tagline k pulls the hoist line at its attachment point Q_k with its
+pre-tension F_ks along n_k (eq. 17). Its effect on the swing is that of the force
+``lever_k F_ks n_k`` at the payload (``lever_k = 1 - attach_k / L_PD``, virtual work), so the
+payload hangs plumb (hoist vertical) when the lever-weighted horizontal pulls cancel::
+
+    sum_k lever_k F_ks n_k,xy = 0.
+
+Pre-tensions the mechanism leaves out follow from this balance: for the CDITM, given F1s, the
+2 x 2 system fixes F2s and F3s (the paper's Table 1: 10.94 N at F1s = 40 N); for other
+mechanisms the minimum-norm non-negative solution is taken. Band half-widths left out follow
+by ratio, ``delta_k = delta_ref F_ks / F_ref`` (for the CDITM the reference is tagline I). The
+hoist carries the rest of the weight.
+
+When every pre-tension is given and they do not cancel, the statics says so (the residual
+horizontal force) and finds the **rest pose**: the inertial swing at which gravity and the
+constant pre-tensions balance, the payload's starting pose (docs/model.md section 6). Tagline
+lengths, directions and the hoist tension are those of the rest pose.
 """
 
 from __future__ import annotations
 
+import itertools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,30 +31,41 @@ import numpy as np
 from cditm.config import Config
 from cditm.errors import StaticsError
 from cditm.frames import crane_geometry
+from cditm.mechanism import MechanismGeometry, resolve
 
-TAGLINES = ("I", "II", "III")
+TAGLINES = ("I", "II", "III")  # the CDITM's taglines
+BALANCE_TOL = 1e-9  # relative to the payload weight: below this the pre-tensions balance
+MAX_REST_SWING = math.radians(60.0)
 
 
 @dataclass(frozen=True)
 class Statics:
-    """Static equilibrium with the hoist vertical.
+    """Static equilibrium of the payload with the ship at rest.
 
     Attributes
     ----------
-    F_s : ndarray, shape (3,)
-        Pre-tensions F1s, F2s, F3s [N].
-    delta : ndarray, shape (3,)
-        Thresholds delta1..delta3 [N] (half-width of the eq. 24 band).
+    F_s : ndarray, shape (n,)
+        Pre-tensions [N], one per tagline.
+    delta : ndarray, shape (n,)
+        Band half-widths [N] (eq. 24).
     hoist_tension : float
         Hoist cable tension at rest [N].
-    directions : ndarray, shape (3, 3)
-        Unit vectors from P to the anchors F, N, S, crane frame.
-    lengths : ndarray, shape (3,)
+    directions : ndarray, shape (n, 3)
+        Unit vectors from each attachment point Q_k to its anchor at rest, crane frame.
+    lengths : ndarray, shape (n,)
         Tagline lengths at rest [m].
     residual : ndarray, shape (3,)
-        Net force on the payload at rest [N] (zero unless tensions were set by hand).
+        Net lever-weighted tagline pull at the payload with the hoist plumb, plus the vertical
+        imbalance, [N] (zero when the pre-tensions balance; horizontal part nonzero otherwise).
     derived : tuple of str
         Names of the values that came from the statics rather than the configuration.
+    names : tuple of str
+        Tagline labels.
+    attach : ndarray, shape (n,)
+        Attachment distance above the payload [m].
+    rest_pose : tuple of float
+        Inertial swing ``(psi_i, psi_o)`` at rest [rad]; ``(0, 0)`` when the taglines balance
+        with the hoist plumb.
     """
 
     F_s: np.ndarray
@@ -48,98 +75,241 @@ class Statics:
     lengths: np.ndarray
     residual: np.ndarray
     derived: tuple[str, ...]
+    names: tuple[str, ...] = TAGLINES
+    attach: np.ndarray | None = None
+    rest_pose: tuple[float, float] = (0.0, 0.0)
+    length_names: tuple[str, ...] = ("L_PF", "L_PN", "L_PS")
+
+    @property
+    def n_lines(self) -> int:
+        return len(self.names)
 
     def band_warnings(self) -> list[str]:
         """Lines for taglines whose eq. 24 band reaches below zero (``delta_k > F_ks``)."""
-        return [f"tagline {TAGLINES[k]}: band {self.F_s[k] - self.delta[k]:.4g}-"
-                f"{self.F_s[k] + self.delta[k]:.4g} N reaches below 0 (delta{k + 1} > F{k + 1}s):"
-                f" the law will ask for a push, held at 0 (slack)"
-                for k in range(3) if self.delta[k] > self.F_s[k]]
+        return [f"tagline {self.names[k]}: band {self.F_s[k] - self.delta[k]:.4g}-"
+                f"{self.F_s[k] + self.delta[k]:.4g} N reaches below 0 (delta > F_s): the law "
+                f"will ask for a push, held at 0 (slack)"
+                for k in range(self.n_lines) if self.delta[k] > self.F_s[k]]
 
-    def balance_warning(self, tol: float = 1e-9) -> str | None:
-        """A line saying the payload is out of balance at rest (pre-tensions set by hand)."""
-        net = float(np.linalg.norm(self.residual))
-        if net <= tol * max(1.0, self.hoist_tension):
+    def balance_warning(self, tol: float = BALANCE_TOL) -> str | None:
+        """A line saying the payload is out of balance with the hoist plumb (set pre-tensions)."""
+        horizontal = float(np.linalg.norm(self.residual[:2]))
+        if horizontal <= tol * max(1.0, self.hoist_tension):
             return None
-        return (f"the set pre-tensions do not balance the payload at rest: net force "
-                f"{net:.4g} N ({', '.join(f'{v:.4g}' for v in self.residual)} N); it starts "
-                f"swinging even without ship motion")
+        pose = ", ".join(f"{math.degrees(a):.3g}" for a in self.rest_pose)
+        return (f"the set pre-tensions do not hold the payload plumb: residual horizontal force "
+                f"{horizontal:.4g} N ({self.residual[0]:.4g}, {self.residual[1]:.4g} N); at rest "
+                f"the hoist leans to psi_i, psi_o = {pose} deg, where the run starts")
 
     def as_dict(self) -> dict[str, float]:
-        """Flat ``{name: value}`` in newtons, as printed by ``cditm statics``."""
-        out = {f"F{k + 1}s": float(self.F_s[k]) for k in range(3)}
-        out |= {f"delta{k + 1}": float(self.delta[k]) for k in range(3)}
+        """Flat ``{name: value}`` in newtons, as printed by ``cditm statics``.
+
+        The CDITM's keys are the paper's ``F1s .. F3s, delta1 .. delta3``; other mechanisms
+        use ``F<k>s`` and ``delta<k>`` in tagline order.
+        """
+        out = {f"F{k + 1}s": float(self.F_s[k]) for k in range(self.n_lines)}
+        out |= {f"delta{k + 1}": float(self.delta[k]) for k in range(self.n_lines)}
         out["hoist_tension"] = float(self.hoist_tension)
         return out
 
 
+def _horizontal_system(geo: MechanismGeometry, n_plumb: np.ndarray, lever: np.ndarray
+                       ) -> np.ndarray:
+    """Columns: lever-weighted horizontal direction of each tagline with the hoist plumb."""
+    return (lever[:, None] * n_plumb[:, :2]).T
+
+
+def _min_norm_nonnegative(a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
+    """Smallest-norm ``x >= 0`` with ``a x = b`` (2 rows), or None when there is none.
+
+    A square, regular system has one solution, returned whatever its signs (the caller says
+    which tagline would have to push). Otherwise the minimum-norm solution ``pinv(a) b`` when
+    it is non-negative; else the best over the supports (at most 2^8 small least-squares).
+    """
+    if a.shape == (2, 2) and abs(np.linalg.det(a)) > 1e-12:
+        return np.linalg.solve(a, b)
+    tol = 1e-9 * max(1.0, float(np.abs(b).max(initial=0.0)))
+    x = np.linalg.pinv(a) @ b
+    if np.linalg.norm(a @ x - b) <= tol and np.all(x >= -tol):
+        return np.maximum(x, 0.0)
+    best = None
+    n = a.shape[1]
+    for size in range(1, n + 1):
+        for support in itertools.combinations(range(n), size):
+            sub = a[:, support]
+            x_s = np.linalg.lstsq(sub, b, rcond=None)[0]
+            if np.linalg.norm(sub @ x_s - b) > tol or np.any(x_s < -tol):
+                continue
+            x = np.zeros(n)
+            x[list(support)] = np.maximum(x_s, 0.0)
+            if best is None or np.linalg.norm(x) < np.linalg.norm(best):
+                best = x
+    return best
+
+
+def _derive_pretensions(geo: MechanismGeometry, a_all: np.ndarray) -> tuple[np.ndarray, list]:
+    """Fill the NaN pre-tensions from the horizontal balance; names of those derived."""
+    f = geo.F_s.copy()
+    unknown = np.flatnonzero(np.isnan(f))
+    if unknown.size == 0:
+        return f, []
+    if geo.kind == "cditm" and unknown.size == 1:
+        raise StaticsError(
+            "set both F2s and F3s or neither: with one of them fixed the other cannot balance "
+            "the payload at rest in both horizontal directions")
+    given = np.flatnonzero(~np.isnan(f))
+    b = -(a_all[:, given] @ f[given]) if given.size else np.zeros(2)
+    a = a_all[:, unknown]
+    if geo.kind == "cditm" and abs(np.linalg.det(a)) < 1e-12:
+        raise StaticsError(
+            "taglines II and III are parallel in plan view (L_HM, L_MN, beta2): the static "
+            "pre-tensions F2s, F3s are undetermined")
+    if not np.any(b):
+        raise StaticsError(
+            "the pre-tensions left out cannot be derived: no tagline with a given F_s pulls "
+            "sideways, so the horizontal balance only gives zero (give every F_s)")
+    x = _min_norm_nonnegative(a, b)
+    names = [_fs_name(geo, k) for k in unknown]
+    if x is None or np.any(x <= 0.0):
+        if geo.kind == "cditm" and x is not None:
+            k = int(unknown[int(np.argmin(x))])
+            raise StaticsError(
+                f"infeasible pre-tension: static equilibrium with F1s={f[0]:g} N gives "
+                f"F{k + 1}s={x[int(np.argmin(x))]:.4g} N <= 0 (tagline {geo.names[k]} would have "
+                f"to push to balance tagline I's horizontal pull; change beta1, L_EF, beta2, "
+                f"L_MN or theta2y)")
+        labels = [f"F_s of tagline {geo.names[k]}" for k in unknown]
+        bad = ", ".join(labels) if x is None else ", ".join(
+            f"{labels[i]}={x[i]:.4g} N" for i in range(x.size) if x[i] <= 0.0)
+        raise StaticsError(
+            f"infeasible pre-tension: no positive {bad} balances the given taglines' horizontal "
+            f"pull with the hoist plumb (move the anchors or give every F_s)")
+    f[unknown] = x
+    return f, names
+
+
+def _fs_name(geo: MechanismGeometry, k: int) -> str:
+    return f"F{k + 1}s"
+
+
+def _derive_bands(geo: MechanismGeometry, f: np.ndarray) -> tuple[np.ndarray, list]:
+    """Fill the NaN band half-widths by the reference tagline's ratio ``delta / F_s``."""
+    delta = geo.delta.copy()
+    unknown = np.flatnonzero(np.isnan(delta))
+    if unknown.size == 0:
+        return delta, []
+    ref = [k for k in range(delta.size) if not np.isnan(delta[k]) and not np.isnan(geo.F_s[k])
+           and geo.F_s[k] > 0.0]
+    if not ref:
+        raise StaticsError(
+            f"tagline {geo.names[int(unknown[0])]}: give delta (no tagline gives both F_s and "
+            f"delta to derive it from)")
+    delta[unknown] = delta[ref[0]] * f[unknown] / f[ref[0]]
+    names = [f"delta{k + 1}" for k in unknown]
+    return delta, names
+
+
+def _unit(psi_i: float, psi_o: float) -> np.ndarray:
+    co = math.cos(psi_o)
+    return np.array([co * math.sin(psi_i), -math.sin(psi_o), -co * math.cos(psi_i)])
+
+
+def _pulls(geo: MechanismGeometry, d: np.ndarray, length: float, psi: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Attachment-to-anchor vectors, their lengths and unit directions at swing ``psi``."""
+    u = _unit(psi[0], psi[1])
+    q = d + (length - geo.attach)[:, None] * u
+    v = geo.anchors - q
+    lengths = np.linalg.norm(v, axis=1)
+    return v, lengths, v / lengths[:, None]
+
+
+def _rest_pose(geo: MechanismGeometry, f: np.ndarray, d: np.ndarray, config: Config
+               ) -> np.ndarray:
+    """Swing at which gravity and constant tensions ``f`` balance (Newton, from plumb)."""
+    lever = 1.0 - geo.attach / config.L_PD
+    weight = config.m_P * config.g
+
+    def tangential(psi: np.ndarray) -> np.ndarray:
+        _, _, n = _pulls(geo, d, config.L_PD, psi)
+        force = (lever * f) @ n + np.array([0.0, 0.0, -weight])
+        si, ci = math.sin(psi[0]), math.cos(psi[0])
+        so, co = math.sin(psi[1]), math.cos(psi[1])
+        e_i = np.array([ci, 0.0, si])
+        e_o = np.array([-so * si, -co, so * ci])
+        return np.array([e_i @ force, e_o @ force])
+
+    psi = np.zeros(2)
+    for _ in range(60):
+        r = tangential(psi)
+        if np.linalg.norm(r) <= 1e-12 * weight:
+            return psi
+        jac = np.empty((2, 2))
+        for j in range(2):
+            step = np.zeros(2)
+            step[j] = 1e-7
+            jac[:, j] = (tangential(psi + step) - tangential(psi - step)) / 2e-7
+        try:
+            psi = psi - np.linalg.solve(jac, r)
+        except np.linalg.LinAlgError:
+            break
+        if np.max(np.abs(psi)) > MAX_REST_SWING:
+            break
+    raise StaticsError(
+        f"the set pre-tensions cannot hold the payload at rest: no equilibrium pose within "
+        f"{math.degrees(MAX_REST_SWING):g} deg of plumb (lower the pre-tensions or move the "
+        f"anchors)")
+
+
 def solve_statics(config: Config) -> Statics:
-    """Pre-tensions, thresholds and hoist tension at rest (eq. 24, model.md section 5).
+    """Pre-tensions, band half-widths, rest pose and hoist tension (module docstring).
 
     Raises
     ------
     StaticsError
-        If a pre-tension comes out <= 0, or the hoist would have to push.
+        If a tagline has no length or lies along the hoist, a derived pre-tension comes out
+        <= 0, no rest pose exists, or the hoist would have to push.
     """
-    geo = crane_geometry(config)
-    p = geo.D - np.array([0.0, 0.0, config.L_PD])
-    d = geo.anchors - p
-    lengths = np.linalg.norm(d, axis=1)
-    for k in range(3):
-        if not lengths[k] > 1e-9 * config.L_PD:
+    geo = resolve(config)
+    d = crane_geometry(config).D
+    length = config.L_PD
+    n_lines = geo.n_lines
+    zero = np.zeros(2)
+    _, lengths, n = _pulls(geo, d, length, zero)
+    scale = max(length, 1e-3)
+    for k in range(n_lines):
+        if not lengths[k] > 1e-9 * scale:
             raise StaticsError(
-                f"tagline {TAGLINES[k]} has zero length at rest (its anchor sits on the payload; "
-                f"change L_EF, beta1, L_MN, beta2 or L_PD)"
-            )
-    if (config.F2s is None) != (config.F3s is None):
-        raise StaticsError(
-            "set both F2s and F3s or neither: with one of them fixed the other cannot balance "
-            "the payload at rest in both horizontal directions"
-        )
-    n = d / lengths[:, None]
-    derived = []
-    f = np.array([config.F1s, np.nan, np.nan])
-    if config.F2s is None or config.F3s is None:
-        a = n[1:, :2].T  # columns: horizontal directions of II and III
-        if abs(np.linalg.det(a)) < 1e-12:
+                f"tagline {geo.names[k]} has zero length at rest (its anchor sits on the "
+                f"point it pulls; move the anchor or change the attachment)")
+        if np.hypot(*(geo.anchors[k, :2] - d[:2])) <= 1e-9 * scale:
             raise StaticsError(
-                "taglines II and III are parallel in plan view (L_HM, L_MN, beta2): "
-                "the static pre-tensions F2s, F3s are undetermined"
-            )
-        sol = np.linalg.solve(a, -config.F1s * n[0, :2])
-        for k, name in ((1, "F2s"), (2, "F3s")):
-            if getattr(config, name) is None:
-                f[k] = sol[k - 1]
-                derived.append(name)
-    if config.F2s is not None:
-        f[1] = config.F2s
-    if config.F3s is not None:
-        f[2] = config.F3s
-    for k in (1, 2):
-        if not f[k] > 0.0:
-            raise StaticsError(
-                f"infeasible pre-tension: static equilibrium with F1s={config.F1s:g} N gives "
-                f"F{k + 1}s={f[k]:.4g} N <= 0 (tagline {TAGLINES[k]} would have to push to "
-                f"balance tagline I's horizontal pull; change beta1, L_EF, beta2, L_MN or "
-                f"theta2y)"
-            )
-    delta = np.empty(3)
-    delta[0] = config.delta1
-    for k, name in ((1, "delta2"), (2, "delta3")):
-        value = getattr(config, name)
-        if value is None:
-            value = config.delta1 * f[k] / config.F1s
-            derived.append(name)
-        delta[k] = value
+                f"tagline {geo.names[k]} runs through the hoist point D: its anchor lies on the "
+                f"hoist line, so it pulls along the hoist and restrains no swing (move it off "
+                f"the vertical through D)")
+    lever = 1.0 - geo.attach / length
+    a_all = _horizontal_system(geo, n, lever)
+    f, derived = _derive_pretensions(geo, a_all)
+    delta, derived_delta = _derive_bands(geo, f)
     weight = config.m_P * config.g
-    hoist = weight - float(f @ n[:, 2])
+    horizontal = a_all @ f
+    pose = (0.0, 0.0)
+    if n_lines and np.linalg.norm(horizontal) > BALANCE_TOL * weight:
+        psi = _rest_pose(geo, f, d, config)
+        pose = (float(psi[0]), float(psi[1]))
+        _, lengths, n = _pulls(geo, d, length, psi)
+    u = _unit(*pose)
+    pull = f @ n if n_lines else np.zeros(3)
+    hoist = float((pull - np.array([0.0, 0.0, weight])) @ u)
     if not hoist > 0.0:
         raise StaticsError(
-            f"infeasible pre-tension: the taglines lift {float(f @ n[:, 2]):.4g} N, more than "
-            f"the payload weight m_P*g={weight:.4g} N (the hoist would have to push); lower F1s"
-        )
-    residual = f @ n + np.array([0.0, 0.0, hoist - weight])
+            f"infeasible pre-tension: the taglines lift {float(pull[2]):.4g} N, more than the "
+            f"payload weight m_P*g={weight:.4g} N (the hoist would have to push); lower the "
+            f"pre-tensions")
+    residual = np.array([horizontal[0], horizontal[1], float(pull[2]) + hoist - weight]) \
+        if n_lines else np.array([0.0, 0.0, hoist - weight])
     return Statics(
         F_s=f, delta=delta, hoist_tension=hoist, directions=n, lengths=lengths,
-        residual=residual, derived=tuple(derived),
+        residual=residual, derived=tuple(derived + derived_delta), names=geo.names,
+        attach=geo.attach, rest_pose=pose, length_names=geo.length_names,
     )

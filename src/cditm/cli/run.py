@@ -20,7 +20,7 @@ from cditm.errors import CditmError
 from cditm.laws import law_names
 from cditm.sea.options import add_sea_options, cmd_seastates, excitation_from_args
 from cditm.settings import RunSettings, load_run_settings
-from cditm.statics import TAGLINES, solve_statics
+from cditm.statics import solve_statics
 
 
 def register(sub: Any) -> None:
@@ -88,10 +88,10 @@ def cmd_statics(args: argparse.Namespace) -> int:
         print_json(out)
         return 0
     print("static equilibrium, hoist vertical, ship at rest (eq. 24 pre-tensions)")
-    for k in range(3):
+    for k in range(st.n_lines):
         f, d = f"F{k + 1}s", f"delta{k + 1}"
         lo, hi = st.F_s[k] - st.delta[k], st.F_s[k] + st.delta[k]
-        print(f"  tagline {TAGLINES[k]:<4} {f} = {st.F_s[k]:9.4f} N{_derived_tag(f, st):<11} "
+        print(f"  tagline {st.names[k]:<4} {f} = {st.F_s[k]:9.4f} N{_derived_tag(f, st):<11} "
               f"{d} = {st.delta[k]:8.4f} N{_derived_tag(d, st):<11} band {lo:.4f}"
               f"-{hi:.4f} N  length {st.lengths[k]:.4f} m")
     print(f"  hoist tension = {st.hoist_tension:.4f} N "

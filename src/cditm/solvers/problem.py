@@ -3,19 +3,21 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from cditm import dynamics as dyn
+from cditm.core import base as core_base
+from cditm.core.layout import (
+    STATUS_NONFINITE,
+    STATUS_OK,
+    STATUS_PSI_I_LIMIT,
+    STATUS_PSI_O_LIMIT,
+    base_width,
+)
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation
-from cditm.frames import CraneGeometry
-from cditm.kinematics import packed_base_rows
-
-# Results hold about 60 doubles per output sample (states, observations, output variables).
-BYTES_PER_SAMPLE = 60 * 8
-MAX_SAMPLES = 20_000_000  # ~9 GiB of results: beyond this a run would exhaust the machine
 
 
 @dataclass(frozen=True)
@@ -24,33 +26,40 @@ class Problem:
 
     Attributes
     ----------
-    geometry : CraneGeometry
-        Crane-frame points.
+    law : TensionLaw
+        The tension law (its ``kernel`` is the compiled RK4 loop).
     excitation : Excitation
         Ship motion.
-    params : ndarray
-        Kernel parameter vector (:func:`cditm.laws.pack_parameters`).
-    code : int
-        Tension-law code.
+    ship_points : ndarray, shape (n_lines + 1, 3)
+        Jib tip D then the tagline anchors, in the ship frame [m] (``P2 + Rz(theta2z)^T X2``).
+    slew : ndarray, shape (3, 3)
+        ``Rz(theta2z)`` (eq. 2).
+    model, lines, lp : ndarray
+        Model vector, tagline table and law parameters (:mod:`cditm.core.layout`).
     y0 : ndarray
         Initial state (inertial swing [rad], rates [rad/s], law states).
     t_end : float
         Simulated duration [s].
     sample_dt : float
         Output interval [s]; ``t_end`` must be a whole number of intervals.
-    psi_o_limit : float
-        The run stops when the inertial out-of-plane swing exceeds this [rad] (the spherical
-        coordinates are singular at pi/2).
+    n_rows : int
+        Rows of the output array (states, then output columns).
+    output_rows : dict of str to int
+        Row of each named output variable in that array.
     """
 
-    geometry: CraneGeometry
+    law: Any
     excitation: Excitation
-    params: np.ndarray
-    code: int
+    ship_points: np.ndarray
+    slew: np.ndarray
+    model: np.ndarray
+    lines: np.ndarray
+    lp: np.ndarray
     y0: np.ndarray
     t_end: float
     sample_dt: float
-    psi_o_limit: float
+    n_rows: int
+    output_rows: dict = field(default_factory=dict)
 
     @property
     def n_samples(self) -> int:
@@ -61,38 +70,64 @@ class Problem:
                 f"t_end={self.t_end:g} s must be a positive whole multiple of "
                 f"sample_dt={self.sample_dt:g} s"
             )
-        if n > MAX_SAMPLES:
-            gib = n * BYTES_PER_SAMPLE / 2**30
-            raise ConfigError(
-                f"t_end={self.t_end:g} s at sample_dt={self.sample_dt:g} s gives {n:.3g} output "
-                f"samples (about {gib:.3g} GiB); allowed: at most {MAX_SAMPLES:.0e} (raise "
-                f"sample_dt or shorten t_end)"
-            )
         return n
 
     def sample_times(self) -> np.ndarray:
         """Output times [s]."""
         return np.arange(self.n_samples + 1) * self.sample_dt
 
-    def base_rows(self, t: np.ndarray) -> np.ndarray:
-        """Packed base motion at times ``t`` [s]."""
-        return packed_base_rows(self.geometry, self.excitation.sample(t))
+    def base_rows(self, i0: int, h: float, n: int) -> np.ndarray:
+        """Base motion at times ``(i0 + i) h``, ``i < n`` [s], in the row layout."""
+        out = np.empty((n, base_width(self.ship_points.shape[0] - 1)))
+        harmonic = getattr(self.excitation, "harmonic", None)
+        spec = harmonic() if harmonic is not None else None
+        if spec is not None:
+            amp, omega, phase = spec
+            core_base.fill_rows_regular(float(i0), float(h), amp, omega, phase,
+                                        self.ship_points, self.slew, out)
+        else:
+            self._fill(self.excitation.sample((i0 + np.arange(n)) * h), out)
+        return out
+
+    def base_rows_at(self, t: np.ndarray) -> np.ndarray:
+        """Base motion at arbitrary times ``t`` [s]."""
+        t = np.asarray(t, dtype=float)
+        out = np.empty((t.size, base_width(self.ship_points.shape[0] - 1)))
+        self._fill(self.excitation.sample(t), out)
+        return out
+
+    def evaluate(self, t: float, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``dy/dt`` at time ``t`` [s] and state ``y``, and the output sample there.
+
+        The sample is the column the solver would write (states, then outputs; names in
+        :attr:`output_rows`). One evaluation of the law's compiled right-hand side.
+        """
+        y = np.array(y, dtype=float)
+        dy = np.empty_like(y)
+        sample = np.empty((self.n_rows, 1))
+        self.law.kernel(y, self.base_rows_at(np.array([float(t)])), 0.0, 0, 0, 1, True, 0,
+                        self.model, self.lines, self.lp, sample, dy)
+        return dy, sample[:, 0]
+
+    def _fill(self, motion: Any, out: np.ndarray) -> None:
+        c = np.ascontiguousarray
+        core_base.fill_rows(c(motion.angles), c(motion.rates), c(motion.accels),
+                            c(motion.position), c(motion.velocity), c(motion.acceleration),
+                            self.ship_points, self.slew, out)
 
 
 @dataclass(frozen=True)
 class Trajectory:
-    """States and observations at the output times.
+    """The solver's output array and what happened.
 
     Attributes
     ----------
     t : ndarray, shape (n,)
         Output times reached [s] (fewer than asked if the run stopped).
-    states : ndarray, shape (n, n_state)
-        States at ``t``.
-    obs : ndarray, shape (n, N_OBS)
-        Observations (:mod:`cditm.dynamics` layout).
+    out : ndarray, shape (n_rows, n)
+        States (first rows, SI) and output columns at ``t`` (:mod:`cditm.core.layout`).
     status : int
-        0 success, 1 non-finite state, 2 out-of-plane swing limit reached.
+        0 success, 1 non-finite value, 2 out-of-plane or 3 in-plane swing limit reached.
     message : str
         What happened, with the time when it stopped early.
     solver : dict
@@ -100,28 +135,37 @@ class Trajectory:
     """
 
     t: np.ndarray
-    states: np.ndarray
-    obs: np.ndarray
+    out: np.ndarray
     status: int
     message: str
     solver: dict
 
     @property
     def success(self) -> bool:
-        return self.status == dyn.STATUS_OK
+        return self.status == STATUS_OK
 
 
-def stop_message(status: int, t_stop: float, state: np.ndarray, limit: float) -> str:
-    """Message of a run that stopped at ``t_stop`` [s] with ``state``."""
-    if status == dyn.STATUS_NONFINITE:
+def stop_message(status: int, t_stop: float, state: np.ndarray, limits: tuple[float, float]
+                 ) -> str:
+    """Message of a run that stopped at ``t_stop`` [s] with ``state``.
+
+    ``limits`` are the out-of-plane and in-plane swing limits [rad].
+    """
+    if status == STATUS_NONFINITE:
         return (
-            f"stopped at t={t_stop:.4g} s: the state became non-finite (the motion diverged; "
+            f"stopped at t={t_stop:.4g} s: a value became non-finite (the motion diverged; "
             f"try a smaller dt)"
         )
-    if status == dyn.STATUS_PSI_O_LIMIT:
+    if status == STATUS_PSI_O_LIMIT:
         return (
             f"stopped at t={t_stop:.4g} s: inertial out-of-plane swing psi_o reached "
-            f"{math.degrees(state[1]):.2f} deg, beyond the +-{math.degrees(limit):g} deg limit "
-            f"where the swing coordinates become singular"
+            f"{math.degrees(state[1]):.2f} deg, beyond the +-{math.degrees(limits[0]):g} deg "
+            f"limit where the swing coordinates become singular"
+        )
+    if status == STATUS_PSI_I_LIMIT:
+        return (
+            f"stopped at t={t_stop:.4g} s: inertial in-plane swing psi_i reached "
+            f"{math.degrees(state[0]):.2f} deg, beyond the +-{math.degrees(limits[1]):g} deg "
+            f"limit (the payload would swing over the top; the model holds for swings below it)"
         )
     return "finished"

@@ -1,14 +1,23 @@
 """SciPy's adaptive integrators (``scipy.integrate.solve_ivp``) on the compiled dynamics.
 
 Slower than :mod:`cditm.solvers.rk4` (the base motion is sampled from Python at every
-evaluation) but controlled by tolerances: a reference for convergence checks.
+evaluation) but controlled by tolerances: a reference for convergence checks. The law's own
+compiled loop evaluates the right-hand side (a loop of zero steps that only evaluates and
+writes its final sample).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from cditm import dynamics as dyn
+from cditm.core.layout import (
+    M_PSI_I_LIMIT,
+    M_PSI_O_LIMIT,
+    STATUS_NONFINITE,
+    STATUS_OK,
+    STATUS_PSI_I_LIMIT,
+    STATUS_PSI_O_LIMIT,
+)
 from cditm.errors import ConfigError
 from cditm.solvers.problem import Problem, Trajectory, stop_message
 
@@ -30,40 +39,46 @@ def solve_scipy(
     for name, value in (("rtol", rtol), ("atol", atol)):
         if not value > 0:
             raise ConfigError(f"{name}={value!r} must be > 0")
-    p, code = problem.params, problem.code
-    obs = np.empty(dyn.N_OBS)
+    kernel = problem.law.kernel
+    args = (problem.model, problem.lines, problem.lp)
+    limits = (float(problem.model[M_PSI_O_LIMIT]), float(problem.model[M_PSI_I_LIMIT]))
 
     def fun(t: float, y: np.ndarray) -> np.ndarray:
-        dy = np.empty_like(y)
-        dyn.rhs(y, problem.base_rows(np.array([t])), 0, p, code, dy, obs)
-        return dy
+        return problem.evaluate(t, y)[0]
 
     def out_of_plane(t: float, y: np.ndarray) -> float:
-        return problem.psi_o_limit - abs(y[1])
+        return limits[0] - abs(y[1])
+
+    def in_plane(t: float, y: np.ndarray) -> float:
+        return limits[1] - abs(y[0])
 
     out_of_plane.terminal = True  # type: ignore[attr-defined]
+    in_plane.terminal = True  # type: ignore[attr-defined]
     t_eval = problem.sample_times()
     sol = solve_ivp(
         fun, (0.0, problem.t_end), problem.y0.astype(float), method=method, t_eval=t_eval,
-        rtol=rtol, atol=atol, max_step=max_step, events=out_of_plane,
+        rtol=rtol, atol=atol, max_step=max_step, events=(out_of_plane, in_plane),
     )
-    states = sol.y.T.copy()
+    states = sol.y.T
     finite = np.all(np.isfinite(states), axis=1)
     n_keep = int(np.argmin(finite)) if not finite.all() else states.shape[0]
-    states = states[:n_keep]
-    t = sol.t[:n_keep]
-    obs_out = dyn.new_observation_buffer(n_keep)
-    dyn.observe(states, problem.base_rows(t), np.arange(n_keep), p, code, obs_out)
+    out = np.empty((problem.n_rows, n_keep))
+    base = problem.base_rows_at(sol.t[:n_keep])
+    dy = np.empty(problem.y0.size)
+    for j in range(n_keep):
+        kernel(np.ascontiguousarray(states[j]), base[j:j + 1], 0.0, j, 0, 1, True, 0, *args,
+               out, dy)
     if sol.status == 1:
-        status = dyn.STATUS_PSI_O_LIMIT
-        message = stop_message(status, float(sol.t_events[0][0]), sol.y_events[0][0],
-                               problem.psi_o_limit)
+        hit = 0 if sol.t_events[0].size else 1
+        status = (STATUS_PSI_O_LIMIT, STATUS_PSI_I_LIMIT)[hit]
+        message = stop_message(status, float(sol.t_events[hit][0]), sol.y_events[hit][0],
+                               limits)
     elif sol.status < 0 or n_keep < t_eval.size:
-        status = dyn.STATUS_NONFINITE
+        status = STATUS_NONFINITE
         message = f"stopped at t={sol.t[-1]:.4g} s: {sol.message}"
     else:
-        status, message = dyn.STATUS_OK, "finished"
+        status, message = STATUS_OK, "finished"
     return Trajectory(
-        t=t, states=states, obs=obs_out, status=status, message=message,
+        t=sol.t[:n_keep], out=out, status=status, message=message,
         solver={"method": method, "rtol": rtol, "atol": atol, "nfev": int(sol.nfev)},
     )

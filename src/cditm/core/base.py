@@ -1,0 +1,135 @@
+"""Inertial motion of the jib tip and the tagline anchors on a time grid (eq. 5), compiled.
+
+A crane-frame point ``X2`` sits at ``X0 = 0P1 + A (P2 + Rz(theta2z)^T X2)`` with
+``A = R01^T = Rz(theta1z)^T Ry(theta1y)^T Rx(theta1x)^T`` (eqs. 2-5); its velocity and
+acceleration follow from ``A'`` and ``A''`` by the product rule, exactly (no finite
+differences). ``ship_points`` holds the points already in the ship frame, ``P2 + Rz^T X2``:
+row 0 the jib tip D, then one row per tagline anchor. Rows are written in the layout of
+:mod:`cditm.core.layout`.
+
+:func:`fill_rows` takes sampled ship motion (any excitation); :func:`fill_rows_regular`
+computes the regular roll and pitch ``theta = A sin(w t + phase)`` itself, in the same pass.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from cditm.core.layout import B_ANGLES, B_D, B_DA, B_DV, B_LINE_W, B_LINES, B_ORIGIN, B_R02
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _rot_t(axis, th, w, al, m0, m1, m2):  # pragma: no cover - compiled
+    """Transpose of the eq. 2 matrix about ``axis`` (0 x, 1 y, 2 z) and its time derivatives."""
+    c, s = math.cos(th), math.sin(th)
+    for i in range(3):
+        for j in range(3):
+            m0[i, j] = 0.0
+            m1[i, j] = 0.0
+            m2[i, j] = 0.0
+    a, b = (1, 2) if axis == 0 else ((0, 2) if axis == 1 else (0, 1))
+    sign = -1.0 if axis == 1 else 1.0
+    m0[axis, axis] = 1.0
+    # d/dt of (c, s) is w (-s, c); d2/dt2 is -w^2 (c, s) + al (-s, c)
+    c1, s1 = -s * w, c * w
+    c2, s2 = -c * w * w - s * al, -s * w * w + c * al
+    m0[a, a] = c
+    m0[b, b] = c
+    m0[b, a] = sign * s  # transposed: eq. 2's +sign*s at (a, b) moves to (b, a)
+    m0[a, b] = -sign * s
+    m1[a, a] = c1
+    m1[b, b] = c1
+    m1[b, a] = sign * s1
+    m1[a, b] = -sign * s1
+    m2[a, a] = c2
+    m2[b, b] = c2
+    m2[b, a] = sign * s2
+    m2[a, b] = -sign * s2
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _mul(a, b, out, scale, accumulate):  # pragma: no cover - compiled
+    """``out (+)= scale * a @ b`` for 3 x 3 matrices."""
+    for i in range(3):
+        for j in range(3):
+            v = scale * (a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j])
+            out[i, j] = out[i, j] + v if accumulate else v
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _write_row(out, n, ang, rate, acc, pos, vel, accel, ship, rz, m):  # pragma: no cover
+    """One base-motion row from ship angles/rates/accelerations and origin motion."""
+    z0, z1, z2, y0, y1, y2, x0, x1, x2 = m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]
+    zy0, zy1, zy2, a, ad, add = m[9], m[10], m[11], m[12], m[13], m[14]
+    _rot_t(2, ang[2], rate[2], acc[2], z0, z1, z2)
+    _rot_t(1, ang[1], rate[1], acc[1], y0, y1, y2)
+    _rot_t(0, ang[0], rate[0], acc[0], x0, x1, x2)
+    # A = (Rz^T Ry^T) Rx^T = R01^T and its derivatives by the product rule (eq. 5)
+    _mul(z0, y0, zy0, 1.0, False)
+    _mul(z1, y0, zy1, 1.0, False)
+    _mul(z0, y1, zy1, 1.0, True)
+    _mul(z2, y0, zy2, 1.0, False)
+    _mul(z0, y2, zy2, 1.0, True)
+    _mul(z1, y1, zy2, 2.0, True)
+    _mul(zy0, x0, a, 1.0, False)
+    _mul(zy1, x0, ad, 1.0, False)
+    _mul(zy0, x1, ad, 1.0, True)
+    _mul(zy2, x0, add, 1.0, False)
+    _mul(zy1, x1, add, 2.0, True)
+    _mul(zy0, x2, add, 1.0, True)
+    for p in range(ship.shape[0]):  # D, then the anchors
+        for i in range(3):
+            r0 = pos[i]
+            r1 = vel[i]
+            r2 = accel[i]
+            for j in range(3):
+                r0 += a[i, j] * ship[p, j]
+                r1 += ad[i, j] * ship[p, j]
+                r2 += add[i, j] * ship[p, j]
+            if p == 0:
+                out[n, B_D + i] = r0
+                out[n, B_DV + i] = r1
+                out[n, B_DA + i] = r2
+            else:
+                out[n, B_LINES + B_LINE_W * (p - 1) + i] = r0
+                out[n, B_LINES + B_LINE_W * (p - 1) + 3 + i] = r1
+    for i in range(3):  # R02 = Rz(theta2z) A^T
+        for j in range(3):
+            out[n, B_R02 + 3 * i + j] = (
+                rz[i, 0] * a[j, 0] + rz[i, 1] * a[j, 1] + rz[i, 2] * a[j, 2]
+            )
+        out[n, B_ANGLES + i] = ang[i]
+        out[n, B_ORIGIN + i] = pos[i]
+
+
+@njit(cache=True, nogil=True)
+def fill_rows(angles, rates, accels, pos, vel, acc, ship, rz, out):  # pragma: no cover
+    """Base-motion rows at the times of sampled ship motion (arrays of shape (n, 3))."""
+    m = np.empty((15, 3, 3))
+    for n in range(out.shape[0]):
+        _write_row(out, n, angles[n], rates[n], accels[n], pos[n], vel[n], acc[n], ship, rz, m)
+
+
+@njit(cache=True, nogil=True)
+def fill_rows_regular(i0, h, amp, omega, phase, ship, rz, out):  # pragma: no cover
+    """Base-motion rows at ``(i0 + n) h`` for ``theta_k = amp_k sin(omega t + phase_k)``.
+
+    ``amp``, ``phase`` [rad] of pitch, roll and yaw; ``omega`` [rad/s]. The ship origin is fixed.
+    """
+    m = np.empty((15, 3, 3))
+    ang = np.zeros(3)
+    rate = np.zeros(3)
+    acc = np.zeros(3)
+    zero = np.zeros(3)
+    for n in range(out.shape[0]):
+        t = (i0 + n) * h
+        for k in range(3):
+            arg = omega * t + phase[k]
+            s, c = math.sin(arg), math.cos(arg)
+            ang[k] = amp[k] * s
+            rate[k] = amp[k] * omega * c
+            acc[k] = -amp[k] * omega * omega * s
+        _write_row(out, n, ang, rate, acc, zero, zero, zero, ship, rz, m)

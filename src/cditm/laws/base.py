@@ -1,0 +1,105 @@
+"""What a tension law is: the interface the solver, the results and the batch ask of it.
+
+A law is a small frozen object (one module each under :mod:`cditm.laws`). It declares
+
+- ``name`` and ``description``; ``parameters``: the configuration parameters it reads;
+- ``kernel``: its compiled RK4 chunk loop, a module-level wrapper around
+  :func:`cditm.core.rk4.chunk_body` with the law's own compiled ``tension``, ``derivatives``
+  and ``outputs`` functions (signatures in :mod:`cditm.core.pendulum`);
+- :meth:`~TensionLaw.n_states` and :meth:`~TensionLaw.state_names`: the states it integrates
+  besides the swing;
+- :meth:`~TensionLaw.law_parameters`: its kernel parameter vector;
+- :meth:`~TensionLaw.initial_states`;
+- :meth:`~TensionLaw.max_step`: the largest stable RK4 step it allows;
+- :meth:`~TensionLaw.output_variables`: the output columns its kernel writes;
+- :meth:`~TensionLaw.report` and :meth:`~TensionLaw.warnings`: the figures it adds to a run's
+  summary and the lines it warns with.
+
+See docs/extending.md ("A new tension law") for a worked example.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from cditm import metrics
+from cditm.config import Config
+from cditm.statics import Statics
+
+
+@dataclass(frozen=True)
+class TensionLaw:
+    """Base of every tension law; the defaults describe an ideal law without states.
+
+    Subclasses set the class attributes and override what differs. ``config`` is the
+    configuration the law was made for (its parameters are read from it).
+    """
+
+    config: Config
+
+    name: ClassVar[str] = "law"
+    description: ClassVar[str] = ""
+    parameters: ClassVar[tuple[str, ...]] = ()
+    uses_taglines: ClassVar[bool] = True  # False: no tension (no statics needed)
+    report_key: ClassVar[str] = ""  # summary entry of :meth:`report` (empty: none)
+    kernel: ClassVar[Any] = None
+
+    def n_states(self, n_lines: int) -> int:
+        """Number of the law's own states for ``n_lines`` taglines."""
+        return 0
+
+    def state_names(self, names: tuple[str, ...]) -> list[tuple[str, str]]:
+        """``(name, unit)`` of each of the law's states (SI), in state order."""
+        return []
+
+    def law_parameters(self, statics: Statics | None) -> np.ndarray:
+        """The law's kernel parameter vector (``lp``)."""
+        return np.zeros(0)
+
+    def initial_states(self, statics: Statics | None, lengths0: np.ndarray) -> np.ndarray:
+        """Initial values of the law's states, given the tagline lengths at t = 0 [m]."""
+        return np.zeros(0)
+
+    def max_step(self, statics: Statics | None, n_lines: int) -> float | None:
+        """Largest RK4 step [s] the law allows (``None``: no limit of its own)."""
+        return None
+
+    def step_limit_reason(self) -> str:
+        """What bounds :meth:`max_step`, for the error when it is below the step floor."""
+        return "the law's fastest time scale"
+
+    def output_variables(self, names: tuple[str, ...]) -> list[tuple[str, str, str]]:
+        """``(name, unit, description)`` of each output column the kernel writes, in order."""
+        return []
+
+    def report(self, result: Any) -> dict[str, Any]:
+        """Figures the law adds to the summary (JSON-ready); empty by default."""
+        return {}
+
+    def warnings(self, result: Any) -> list[str]:
+        """Lines on tensions the law could not deliver (default: demands below zero)."""
+        return push_warnings(result)
+
+    def describe(self) -> dict[str, Any]:
+        """Flat description stored in the results."""
+        return {"law": self.name}
+
+
+def push_warnings(result: Any) -> list[str]:
+    """One line per tagline whose law demanded a negative (pushing) tension."""
+    lines = []
+    demand = result.demand
+    for k, name in enumerate(result.tagline_names):
+        flag = demand[k] < 0.0
+        spans = metrics.intervals(result.t, flag)
+        if spans:
+            total = metrics.time_where(result.t, flag)
+            first = spans[0]
+            lines.append(
+                f"tagline {name}: the law asked for a negative tension (a push) during "
+                f"{total:.3g} s in {len(spans)} interval(s), first at t={first[0]:.3g}-"
+                f"{first[1]:.3g} s; the tension was held at 0 (slack)")
+    return lines

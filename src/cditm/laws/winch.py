@@ -1,0 +1,263 @@
+"""Winch-driven taglines (eqs. 22-23): laws ``winch-deadband`` (alias ``winch``) and
+``winch-tracking``.
+
+Each tagline is an elastic rope of stiffness ``k`` (``k_tagline``) that cannot push, wound on a
+winch drum of radius ``r``. Winding in ``q`` [rad] shortens its unstretched length by ``r q``, so
+the tension is (eq. 23)::
+
+    |F_k| = max(0, k (r q_k + (L_k - L_ks) + F_ks / k))
+
+with ``L_ks`` the tagline length at rest and ``F_ks / k`` the pre-stretch (eq. 23's Delta L_is),
+so that at rest (``q = 0``, ``L = L_ks``) the tension is the statics' F_ks exactly. The winch
+obeys eq. 22, ``J q'' + c q' + r |F_k| = tau_k``, ``q`` positive hauling in.
+
+Both controllers drive the winch through a load-compensated speed loop, the model of the rig's
+proportional valve on a hydraulic motor (Section V): ``tau = r |F| + c q' + J w_b (q'_cmd - q')``
+clipped to ``+-winch_tau_max`` (``w_b`` = ``winch_speed_bw``), so the winch follows its speed
+command with a first-order lag ``1/w_b`` until the torque saturates. The line-speed command
+``r q'_cmd = -(dL/dt + (w_T / k) e)``, clipped to ``+-winch_v_max``, follows the payload and
+removes the tension error ``e`` at the tension-loop bandwidth ``w_T`` (``winch_tension_bw``).
+
+``winch-deadband`` (also ``winch``)
+    The rig's control: the valve is closed while the tension is inside the eq. 24 band
+    ``[F_s - delta, F_s + delta]``; outside, ``e`` is the excursion beyond the band edge.
+``winch-tracking``
+    Tension tracking of the eq. 24 damping command: ``e = |F| - F_ref``,
+    ``F_ref = F_s + clip(c_damp dL/dt, -delta, delta)``.
+
+States after the swing: ``q_1..q_n`` [rad] then ``q_1'..q_n'`` [rad/s]. Outputs per winch:
+angle, speed, line speed, torque, mechanical power = tension x paid-out speed ``= -|F| r q'``
+(negative while the winch hauls in against the tension), stretch and reference tension;
+the report adds band adherence, winch duty and slack events (:mod:`cditm.laws.winch_report`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from cditm.core.layout import (
+    L_DELTA,
+    L_FS,
+    L_REST,
+    N_SWING_STATES,
+    O_DEMAND,
+    O_LAW,
+    O_LDOT,
+    O_LINE_W,
+    O_LINES,
+    O_T,
+)
+from cditm.core.rk4 import chunk_body
+from cditm.laws.base import TensionLaw
+from cditm.laws.winch_report import slack_warnings, winch_report
+from cditm.statics import Statics
+
+WINCH_PARAMS = ("winch_r", "winch_J", "winch_c", "k_tagline", "winch_speed_bw",
+                "winch_tension_bw", "winch_v_max", "winch_tau_max")
+# kernel parameter vector: the WINCH_PARAMS in this order, then c_damp
+LP_R, LP_J, LP_C, LP_K, LP_SPEED_BW, LP_TENSION_BW, LP_VMAX, LP_TAUMAX, LP_C_DAMP = range(9)
+# law slots of the scratch observations, per tagline
+S_STRETCH, S_TAU, S_TREF = O_LAW, O_LAW + 1, O_LAW + 2
+STEP_SAFETY = 0.5  # RK4 step <= STEP_SAFETY / fastest rate (stability limit is ~2.8)
+# The dead-band valve switches the speed command at the band edge, a discontinuity that a
+# fixed-step RK4 crosses at first order. Measured against dt = 0.05 ms (Table 1, 30 s): at
+# 3.3 ms the swing is off by up to 0.29 deg and T2 by 3.1 N; at 2 ms by 0.18 deg and 1.7 N;
+# at 1 ms by 0.07 deg and 1.0 N. 2 ms keeps a run within 7x the ideal law's cost; pass a
+# smaller ``dt`` for converged dead-band tensions.
+DEADBAND_MAX_DT = 0.002  # [s]
+DEG = 180.0 / math.pi
+
+# name: (unit, description); one output row per tagline, in this order
+WINCH_VARIABLES: dict[str, tuple[str, str]] = {
+    "q": ("deg", "winch {t} angle, hauling in positive (eq. 22)"),
+    "dq": ("deg/s", "winch {t} speed, hauling in positive"),
+    "v_line": ("m/s", "tagline {t} line speed at the drum, r q', hauling in positive"),
+    "tau": ("N m", "winch {t} torque (eq. 22)"),
+    "P_winch": ("W", "winch {t} mechanical power, tension x paid-out speed (negative: the winch "
+                     "hauls in against the tension)"),
+    "stretch": ("m", "tagline {t} stretch, eq. 23's bracket (negative: slack)"),
+    "T_ref": ("N", "tension winch {t}'s controller drives toward"),
+}
+
+
+@njit(cache=True, nogil=True)
+def tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
+    """Eq. 23 before clamping at zero: ``k (r q + (L - L_s) + F_s / k)`` [N]; < 0: slack."""
+    stiff = lp[LP_K]
+    return stiff * (lp[LP_R] * y[N_SWING_STATES + k] + (length - lines[k, L_REST])
+                    + lines[k, L_FS] / stiff)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _winch_derivatives(tracking, y, lines, lp, obs, dy, n_lines):  # pragma: no cover
+    """Eq. 22 and the controllers (module docstring), from the tensions already in ``obs``."""
+    r = lp[LP_R]
+    inertia = lp[LP_J]
+    fric = lp[LP_C]
+    gain = lp[LP_TENSION_BW] / lp[LP_K]
+    w_lim = lp[LP_VMAX] / r
+    tau_lim = lp[LP_TAUMAX]
+    for k in range(n_lines):
+        o = O_LINES + O_LINE_W * k
+        t = obs[o + O_T]
+        ldot = obs[o + O_LDOT]
+        w = y[N_SWING_STATES + n_lines + k]
+        fs = lines[k, L_FS]
+        delta = lines[k, L_DELTA]
+        if tracking:
+            ref = fs + min(max(lp[LP_C_DAMP] * ldot, -delta), delta)
+            w_cmd = -(ldot + gain * (t - ref)) / r
+        else:
+            lo = fs - delta
+            hi = fs + delta
+            if t > hi:
+                ref = hi
+                w_cmd = -(ldot + gain * (t - hi)) / r
+            elif t < lo:
+                ref = lo
+                w_cmd = -(ldot + gain * (t - lo)) / r
+            else:
+                ref = t
+                w_cmd = 0.0
+        w_cmd = min(max(w_cmd, -w_lim), w_lim)
+        tau = r * t + fric * w + inertia * lp[LP_SPEED_BW] * (w_cmd - w)
+        tau = min(max(tau, -tau_lim), tau_lim)
+        dy[N_SWING_STATES + k] = w
+        dy[N_SWING_STATES + n_lines + k] = (tau - fric * w - r * t) / inertia
+        obs[o + S_STRETCH] = obs[o + O_DEMAND] / lp[LP_K]
+        obs[o + S_TAU] = tau
+        obs[o + S_TREF] = ref
+
+
+@njit(cache=True, nogil=True)
+def deadband_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
+    """Dead-band valve: closed inside the eq. 24 band."""
+    _winch_derivatives(False, y, lines, lp, obs, dy, n_lines)
+
+
+@njit(cache=True, nogil=True)
+def tracking_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
+    """Tracking of the eq. 24 damping command."""
+    _winch_derivatives(True, y, lines, lp, obs, dy, n_lines)
+
+
+@njit(cache=True, nogil=True)
+def outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - compiled
+    """Per winch: q [deg], q' [deg/s], line speed, torque, power, stretch, T_ref (in order)."""
+    r = lp[LP_R]
+    for k in range(n_lines):
+        o = O_LINES + O_LINE_W * k
+        q = y[N_SWING_STATES + k]
+        w = y[N_SWING_STATES + n_lines + k]
+        t = obs[o + O_T]
+        out[col + k, j] = q * DEG + 0.0
+        out[col + n_lines + k, j] = w * DEG + 0.0
+        out[col + 2 * n_lines + k, j] = r * w + 0.0
+        out[col + 3 * n_lines + k, j] = obs[o + S_TAU] + 0.0
+        out[col + 4 * n_lines + k, j] = -t * r * w + 0.0
+        out[col + 5 * n_lines + k, j] = obs[o + S_STRETCH] + 0.0
+        out[col + 6 * n_lines + k, j] = obs[o + S_TREF] + 0.0
+
+
+@njit(cache=True, nogil=True)
+def chunk_deadband(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
+                   dy_last):  # pragma: no cover - compiled
+    """RK4 chunk loop of ``winch-deadband`` (:func:`cditm.core.rk4.chunk_body`)."""
+    return chunk_body(tension, deadband_derivatives, outputs, y, base, h, k0, n_steps, stride,
+                      final, j_base, model, lines, lp, out, dy_last)
+
+
+@njit(cache=True, nogil=True)
+def chunk_tracking(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
+                   dy_last):  # pragma: no cover - compiled
+    """RK4 chunk loop of ``winch-tracking`` (:func:`cditm.core.rk4.chunk_body`)."""
+    return chunk_body(tension, tracking_derivatives, outputs, y, base, h, k0, n_steps, stride,
+                      final, j_base, model, lines, lp, out, dy_last)
+
+
+@dataclass(frozen=True)
+class WinchDeadband(TensionLaw):
+    """Winch-driven elastic taglines under the rig's dead-band valve (eqs. 22-23)."""
+
+    name = "winch-deadband"
+    description = "winch-driven elastic taglines (eqs. 22-23), dead-band valve as on the rig"
+    parameters = WINCH_PARAMS
+    report_key = "winch"
+    kernel = staticmethod(chunk_deadband)
+    control = "deadband"
+
+    def n_states(self, n_lines: int) -> int:
+        return 2 * n_lines
+
+    def state_names(self, names: tuple[str, ...]) -> list[tuple[str, str]]:
+        return [(f"q_{n}", "rad") for n in names] + [(f"dq_{n}", "rad/s") for n in names]
+
+    def law_parameters(self, statics: Statics | None) -> np.ndarray:
+        c = self.config
+        return np.array([*(getattr(c, n) for n in WINCH_PARAMS), c.c_damp], dtype=float)
+
+    def initial_states(self, statics: Statics | None, lengths0: np.ndarray) -> np.ndarray:
+        """Winch angles that give every tagline its pre-tension at t = 0, at rest.
+
+        Eq. 23 with ``r q0 = L_s - L(0)``: the unstretched length is set for the actual
+        starting pose (an initial swing or a tilted deck), so the run starts with ``F_ks``.
+        """
+        n = lengths0.size
+        y0 = np.zeros(2 * n)
+        if statics is not None and n:
+            y0[:n] = (statics.lengths - lengths0) / self.config.winch_r
+        return y0
+
+    def fastest_rate(self, n_lines: int) -> float:
+        """Fastest time scale of the winch model [1/s].
+
+        The largest of: the rope mode against a winch that feels it (saturated torque) and
+        the taglines on the payload, ``sqrt(k (r^2 / J + n / m))``; the speed loop ``w_b``;
+        the tension loop ``w_T``; the friction ``c / J``; for tracking, ``c_damp / m``.
+        """
+        c = self.config
+        rates = [math.sqrt(c.k_tagline * (c.winch_r ** 2 / c.winch_J + n_lines / c.m_P)),
+                 c.winch_speed_bw, c.winch_tension_bw, c.winch_c / c.winch_J]
+        if self.control == "tracking":
+            rates.append(c.c_damp / c.m_P)
+        return max(rates)
+
+    def max_step(self, statics: Statics | None, n_lines: int) -> float | None:
+        dt = STEP_SAFETY / self.fastest_rate(n_lines)
+        return min(dt, DEADBAND_MAX_DT) if self.control == "deadband" else dt
+
+    def step_limit_reason(self) -> str:
+        return ("the winch's fastest rate (rope stiffness k_tagline against winch_J and m_P, "
+                "the loop bandwidths, winch_c / winch_J)")
+
+    def output_variables(self, names: tuple[str, ...]) -> list[tuple[str, str, str]]:
+        return [(f"{var}{k + 1}", unit, text.format(t=name))
+                for var, (unit, text) in WINCH_VARIABLES.items()
+                for k, name in enumerate(names)]
+
+    def report(self, result: Any) -> dict[str, Any]:
+        return winch_report(result)
+
+    def warnings(self, result: Any) -> list[str]:
+        return slack_warnings(result.law_report, result.tagline_names)
+
+    def describe(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"law": self.name, "control": self.control}
+        out |= {n: float(getattr(self.config, n)) for n in WINCH_PARAMS}
+        return out
+
+
+@dataclass(frozen=True)
+class WinchTracking(WinchDeadband):
+    """Winch-driven elastic taglines tracking the eq. 24 damping command."""
+
+    name = "winch-tracking"
+    description = "winch-driven elastic taglines (eqs. 22-23) tracking the eq. 24 command"
+    parameters = (*WINCH_PARAMS, "c_damp")
+    kernel = staticmethod(chunk_tracking)
+    control = "tracking"
