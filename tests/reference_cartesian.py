@@ -12,6 +12,12 @@ Lagrange multiplier is the hoist tension |F_R| (eq. 18); Newton's law (eq. 19) r
 Jib tip and anchor velocities/accelerations come from 6th-order central finite differences of the
 inertial position function of time (eq. 5), never from the closed forms of eqs. 10-12.
 Only numpy and scipy are used; nothing from the main simulator is imported.
+
+`reference_solve` is the CDITM's three taglines (anchors F, N, S). `reference_solve_lines`
+takes any 1..8 taglines as data (crane-frame anchor, F_s, delta, and an attachment point Q on
+the hoist line, a "rider block", treating D-P as a massless rigid rod), optional slew
+theta2z(t); `cditm_lines` gives the three CDITM lines in that form, and with them
+`reference_solve_lines` reproduces `reference_solve` to rounding.
 """
 
 import math
@@ -42,15 +48,21 @@ def _params(params):
 
 
 def rot(axis, a):
-    """Passive elemental rotation matrices of eq. 2 (angle a in rad; works for complex a)."""
+    """Passive elemental rotation matrices of eq. 2 (angle a in rad; works for complex a).
+
+    Rx = [[1, 0, 0], [0, c, s], [0, -s, c]], Ry = [[c, 0, -s], [0, 1, 0], [s, 0, c]],
+    Rz = [[c, s, 0], [-s, c, 0], [0, 0, 1]]; an array a gives a stack (..., 3, 3).
+    """
     c, s = np.cos(a), np.sin(a)
-    o, z = np.ones_like(c), np.zeros_like(c)
-    m = {
-        "x": [[o, z, z], [z, c, s], [z, -s, c]],
-        "y": [[c, z, -s], [z, o, z], [s, z, c]],
-        "z": [[c, s, z], [-s, c, z], [z, z, o]],
-    }[axis]
-    return np.moveaxis(np.array(m), (0, 1), (-2, -1))
+    m = np.zeros((*np.shape(c), 3, 3), dtype=np.result_type(c, 1.0))
+    i, j = {"x": (1, 2), "y": (2, 0), "z": (0, 1)}[axis]
+    k = 3 - i - j
+    m[..., k, k] = 1.0
+    m[..., i, i] = c
+    m[..., j, j] = c
+    m[..., i, j] = s
+    m[..., j, i] = -s
+    return m
 
 
 def anchor_points_crane(params=None):
@@ -89,18 +101,28 @@ def static_pretensions(params=None):
 
 
 class _Kinematics:
-    """Inertial positions of crane-frame points, X0 = R01^T (P2 + Rz(theta2z)^T X2) (eqs. 3-5)."""
+    """Inertial positions of crane-frame points, X0 = R01^T (P2 + Rz(theta2z)^T X2) (eqs. 3-5).
 
-    def __init__(self, p, pitch_amp_deg, roll_amp_deg, period):
-        pts = anchor_points_crane(p)
-        self.names = ("D", *ANCHORS)
+    `points` are crane-frame points X2 (default: D, F, N, S of the CDITM). `slew`, if given,
+    is theta2z(t) in rad (a callable, vectorised over t) and replaces the constant
+    params["theta2z"]; the crane frame is then R02(t) = Rz(theta2z(t)) R01(t).
+    """
+
+    def __init__(self, p, pitch_amp_deg, roll_amp_deg, period, points=None, slew=None):
+        self.names = ("D", *ANCHORS) if points is None else (
+            "D", *(f"A{k}" for k in range(1, len(points))))
+        if points is None:
+            pts = anchor_points_crane(p)
+            points = [pts[n] for n in self.names]
+        self.crane = np.array(points, dtype=float)  # (n, 3) points in the crane frame
+        self.P2 = np.array([p["Lx"], p["Ly"], p["Lz"]])
         rz_t = rot("z", math.radians(p["theta2z"])).T
-        self.body = np.array([p["Lx"], p["Ly"], p["Lz"]]) + np.array(
-            [rz_t @ pts[n] for n in self.names])  # (4, 3) points in the ship frame
+        self.body = self.P2 + np.array([rz_t @ x for x in self.crane])  # (n, 3), ship frame
         self.Rz = rot("z", math.radians(p["theta2z"]))
+        self.slew = slew
         self.ax, self.ay = math.radians(pitch_amp_deg), math.radians(roll_amp_deg)
         self.w = 2 * math.pi / period
-        self.moving = self.ax != 0.0 or self.ay != 0.0
+        self.moving = self.ax != 0.0 or self.ay != 0.0 or slew is not None
         self.h = period / 1000.0  # FD step: truncation ~ (w h)^6 / 140 ~ 4e-16, relative
 
     def angles(self, t):
@@ -112,18 +134,27 @@ class _Kinematics:
         tx, ty = self.angles(t)
         return rot("x", tx) @ rot("y", ty)  # eq. 3
 
+    def R02(self, t):
+        """Inertial -> crane frame, R02 = Rz(theta2z) R01."""
+        rz = self.Rz if self.slew is None else rot("z", self.slew(t))
+        return rz @ self.R01(t)
+
     def positions(self, t):
-        """Inertial positions (..., 4, 3) of D, F, N, S at time(s) t."""
-        return np.einsum("...ji,nj->...ni", self.R01(t), self.body)
+        """Inertial positions (..., n, 3) of the points at time(s) t."""
+        if self.slew is None:
+            return np.einsum("...ji,nj->...ni", self.R01(t), self.body)
+        body = self.P2 + np.einsum("...ji,nj->...ni", rot("z", self.slew(t)), self.crane)
+        return np.einsum("...ji,...nj->...ni", self.R01(t), body)
 
     def state(self, t):
-        """Positions, velocities and accelerations (each (4, 3)) by 6th-order central FD."""
+        """Positions, velocities and accelerations (each (n, 3)) by 6th-order central FD."""
         if not self.moving:
             x = self.positions(t)
             return x, np.zeros_like(x), np.zeros_like(x)
         xs = self.positions(t + self.h * _OFFSETS)
-        return (xs[3], np.tensordot(_FD1, xs, 1) / self.h,
-                np.tensordot(_FD2, xs, 1) / self.h**2)
+        flat = xs.reshape(7, -1)  # np.tensordot(_FD, xs, 1) without its overhead
+        return (xs[3], np.dot(_FD1[None], flat).reshape(xs.shape[1:]) / self.h,
+                np.dot(_FD2[None], flat).reshape(xs.shape[1:]) / self.h**2)
 
 
 def _forces(p, law, pre, deltas, P, V, A, Av):
@@ -208,6 +239,189 @@ def reference_solve(params=None, law="damping", pitch_amp_deg=0.0, roll_amp_deg=
         out["hoist_tension"][i] = lam
         out["energy"][i] = 0.5 * m * (y[3:] @ y[3:]) + m * g * y[2] + pre_e @ Lk
     out.update(t=sol.t, x_P=sol.y[0], y_P=sol.y[1], z_P=sol.y[2], constraint_error=cerr)
+    return out
+
+
+# --- Any set of taglines ----------------------------------------------------------------------
+
+LAWS = ("none", "constant", "damping")
+MAX_LINES = 8
+
+
+def cditm_lines(params=None, attach=0.0):
+    """The CDITM's taglines I, II, III as data for `reference_solve_lines`.
+
+    Anchors F, N, S in the crane frame (model.md section 2), pre-tensions F1s and the statics'
+    F2s, F3s (`static_pretensions`), half-widths delta_k = delta1 F_ks / F1s as in
+    `reference_solve`, all attached at `attach` m from the payload along the hoist line.
+    """
+    p = _params(params)
+    pts = anchor_points_crane(p)
+    F2s, F3s = static_pretensions(p)
+    return [{"anchor": pts[name].copy(), "F_s": f, "delta": p["delta1"] * f / p["F1s"],
+             "attach": float(attach)}
+            for name, f in zip(ANCHORS, (p["F1s"], F2s, F3s), strict=True)]
+
+
+def _line_arrays(lines, L):
+    """Validate a list of tagline dicts; return anchors (n, 3), F_s, delta, attach (n,)."""
+    lines = list(lines)
+    if not 1 <= len(lines) <= MAX_LINES:
+        raise ValueError(f"need 1..{MAX_LINES} taglines, got {len(lines)}")
+    known = {"anchor", "F_s", "delta", "attach"}
+    for k, line in enumerate(lines, 1):
+        extra = set(line) - known
+        if extra or "anchor" not in line or "F_s" not in line:
+            raise ValueError(f"tagline {k}: needs 'anchor' and 'F_s' (optional 'delta', "
+                             f"'attach'); unknown keys {sorted(extra)}")
+    anchors = np.array([np.asarray(line["anchor"], dtype=float) for line in lines])
+    if anchors.shape != (len(lines), 3):
+        raise ValueError("each anchor must be a 3-vector")
+    Fs = np.array([float(line["F_s"]) for line in lines])
+    deltas = np.array([float(line.get("delta", 0.0)) for line in lines])
+    attach = np.array([float(line.get("attach", 0.0)) for line in lines])
+    if not (np.all(np.isfinite(anchors)) and np.all(np.isfinite(Fs))
+            and np.all(np.isfinite(deltas))):
+        raise ValueError("tagline data must be finite")
+    if np.any(deltas < 0.0):
+        raise ValueError("delta must be >= 0")
+    if np.any(attach < 0.0) or np.any(attach >= L):
+        raise ValueError(f"attach must be in [0, L_PD) = [0, {L})")
+    return anchors, Fs, deltas, attach
+
+
+def _tensions(law, Fs, deltas, c_damp, dL):
+    """Tension laws (model.md section 5), each line with its own F_s and delta; T >= 0."""
+    if law == "none":
+        return np.zeros_like(Fs)
+    if law == "constant":
+        return np.maximum(0.0, Fs)
+    if law == "damping":
+        return np.maximum(0.0, Fs + np.minimum(np.maximum(c_damp * dL, -deltas), deltas))
+    raise ValueError(f"unknown tension law {law!r}; expected one of {LAWS}")
+
+
+def _swing_dir(pi, po):
+    """Unit vector of P - D for swing angles (rad) psi_i, psi_o (eq. 1) and its partials."""
+    ci, si, co, so = math.cos(pi), math.sin(pi), math.cos(po), math.sin(po)
+    u = np.array([co * si, -so, -co * ci])
+    du_i = np.array([co * ci, 0.0, co * si])
+    du_o = np.array([-so * si, -co, so * ci])
+    return u, du_i, du_o
+
+
+def reference_solve_lines(lines, law="damping", pitch_amp_deg=0.0, roll_amp_deg=6.0,
+                          period=6.0, t_end=30.0, params=None, dt_out=0.01, max_step=2e-3,
+                          rtol=1e-11, atol=1e-12, psi0=(0.0, 0.0), psid0=(0.0, 0.0),
+                          theta2z_deg=None, baumgarte=2.0):
+    """Constrained Cartesian payload model with 1..8 taglines given as data.
+
+    lines: list of dicts {"anchor": crane-frame 3-vector [m], "F_s": pre-tension [N],
+    "delta": half-width of the tension band [N] (default 0), "attach": distance [m] from the
+    payload along the hoist line towards D (default 0, must be < L_PD)}. Line k acts at
+    Q_k = D + s_k (P - D), s_k = 1 - attach_k / L_PD, on the straight massless hoist rod D-P;
+    L_k = |A_k - Q_k|, n_k = (A_k - Q_k) / L_k, dL_k/dt = n_k . (A_k' - Q_k'). By virtual work
+    (dQ_k = s_k dP) the payload sees the generalized force sum_k s_k T_k n_k, and
+
+        m P'' = sum_k s_k T_k n_k - m g z0 - lam (P - D) / |P - D|,
+
+    with the multiplier lam from the Baumgarte-stabilised constraint as in `reference_solve`.
+    law: "none" (T = 0), "constant" (T = max(0, F_s)) or "damping"
+    (T = max(0, F_s + clip(c_damp dL/dt, -delta, delta))).
+
+    Ship: theta1x = pitch_amp sin(2 pi t / period), theta1y = roll_amp sin(2 pi t / period)
+    (degrees). theta2z_deg: None (params["theta2z"]), a number (constant slew angle) or a
+    callable t -> theta2z(t) in degrees, vectorised over numpy arrays (time-varying slew; the
+    crane frame and its anchors rotate with it). Initial state: P(0) = D(0) + L_PD u(psi0),
+    u of eq. 1 in the inertial frame (psi0 = inertial (psi_i, psi_o) in deg, default plumb),
+    P'(0) = D'(0) + L_PD du/dt for the inertial swing rates psid0 (deg/s, default 0).
+
+    Returns, on t = 0, dt_out, ..., t_end: t, psi_i, psi_o (crane frame), psi_i_inertial,
+    psi_o_inertial [deg], x_P, y_P, z_P [m], vx_P, vy_P, vz_P [m/s], T1..TN [N], L1..LN [m]
+    (at Q_k), hoist_tension [N] = -(R_D . u), the radial part of the pin reaction at D,
+    R_D = m P'' - sum_k T_k n_k + m g z0 (full tagline forces; u = (P - D)/|P - D|, which is
+    (P - D)/L_PD to the constraint error; equals lam when every attach is 0),
+    hoist_multiplier [N] (lam, the rod's radial force on the payload), energy [J]
+    (0.5 m |V|^2 + m g z_P + sum_k T_k0 L_k with T_k0 = max(0, F_ks), 0 for law "none";
+    conserved on a fixed base with the "constant" law), and the scalars n_lines and
+    constraint_error (max ||P - D| - L_PD|).
+    """
+    p = _params(params)
+    slew = None
+    if callable(theta2z_deg):
+        def slew(t):
+            return theta2z_deg(t) * (math.pi / 180.0)
+    elif theta2z_deg is not None:
+        p["theta2z"] = float(theta2z_deg)
+    if law not in LAWS:
+        raise ValueError(f"unknown tension law {law!r}; expected one of {LAWS}")
+    m, g, L, c_damp = p["m_P"], p["g"], p["L_PD"], p["c_damp"]
+    anchors, Fs, deltas, attach = _line_arrays(lines, L)
+    nl = len(Fs)
+    frac = (attach / L)[:, None]  # Q = P - frac (P - D)
+    s = 1.0 - attach / L  # lever ratio dQ/dP
+    kin = _Kinematics(p, pitch_amp_deg, roll_amp_deg, period,
+                      points=[anchor_points_crane(p)["D"], *anchors], slew=slew)
+    gz = np.array([0.0, 0.0, g])
+    a = baumgarte
+
+    def accel(t, y):
+        P, V = y[:3], y[3:]
+        X, Xv, Xa = kin.state(t)
+        r, rv = P - X[0], V - Xv[0]
+        Q, Qv = P - frac * r, V - frac * rv  # (nl, 3) tagline attachment points
+        d = X[1:] - Q
+        Lk = np.linalg.norm(d, axis=1)
+        n = d / Lk[:, None]
+        dL = np.einsum("ki,ki->k", n, Xv[1:] - Qv)
+        T = _tensions(law, Fs, deltas, c_damp, dL)
+        f = (s * T) @ n  # generalized tagline force on the payload
+        rr = r @ r
+        rn = math.sqrt(rr)
+        C, Cd = 0.5 * (rr - L * L), r @ rv
+        a_free = f / m - gz - Xa[0]  # r'' without the hoist
+        lam = m * (r @ a_free + rv @ rv + 2 * a * Cd + a * a * C) / rn
+        Pa = f / m - gz - lam / m * r / rn
+        R_D = m * Pa - T @ n + m * gz  # pin reaction at D on the massless rod
+        return Pa, lam, T, Lk, -(R_D @ r) / rn
+
+    def rhs(t, y):
+        return np.concatenate([y[3:], accel(t, y)[0]])
+
+    pi0, po0 = (math.radians(v) for v in psi0)
+    pid0, pod0 = (math.radians(v) for v in psid0)
+    X0, Xv0, _ = kin.state(0.0)
+    u0, du_i, du_o = _swing_dir(pi0, po0)
+    v0 = Xv0[0] if pid0 == 0.0 and pod0 == 0.0 else Xv0[0] + L * (du_i * pid0 + du_o * pod0)
+    y0 = np.concatenate([X0[0] + L * u0, v0])
+    nt = round(t_end / dt_out)
+    t_eval = np.linspace(0.0, nt * dt_out, nt + 1)
+    sol = solve_ivp(rhs, (0.0, t_eval[-1]), y0, method="DOP853", t_eval=t_eval,
+                    rtol=rtol, atol=atol, max_step=max_step)
+    if not sol.success:
+        raise RuntimeError(sol.message)
+
+    keys = ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial", "hoist_tension",
+            "hoist_multiplier", "energy")
+    out = {k: np.empty(t_eval.size) for k in keys}
+    Tout, Lout = np.empty((nl, t_eval.size)), np.empty((nl, t_eval.size))
+    cerr, pre_e = 0.0, np.maximum(0.0, Fs) * (law != "none")
+    for i, (t, y) in enumerate(zip(sol.t, sol.y.T, strict=True)):
+        _, lam, T, Lk, F_R = accel(t, y)
+        r = y[:3] - kin.positions(t)[0]
+        cerr = max(cerr, abs(np.linalg.norm(r) - L))
+        r2 = kin.R02(t) @ r
+        for sfx, v in (("", r2), ("_inertial", r)):
+            out["psi_o" + sfx][i] = -math.degrees(math.asin(np.clip(v[1] / L, -1.0, 1.0)))
+            out["psi_i" + sfx][i] = math.degrees(math.atan2(v[0], -v[2]))
+        Tout[:, i], Lout[:, i] = T, Lk
+        out["hoist_tension"][i] = F_R
+        out["hoist_multiplier"][i] = lam
+        out["energy"][i] = 0.5 * m * (y[3:] @ y[3:]) + m * g * y[2] + pre_e @ Lk
+    for k in range(nl):
+        out[f"T{k + 1}"], out[f"L{k + 1}"] = Tout[k], Lout[k]
+    out.update(t=sol.t, x_P=sol.y[0], y_P=sol.y[1], z_P=sol.y[2], vx_P=sol.y[3],
+               vy_P=sol.y[4], vz_P=sol.y[5], constraint_error=cerr, n_lines=nl)
     return out
 
 
