@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from cditm._jit_cache import STAMP, ensure_consistent_cache
 
 MODULES = ("a.py", "sub/b.py")
@@ -37,3 +39,42 @@ def test_an_edit_of_one_module_drops_every_cached_kernel(tmp_path):
     (tmp_path / "sub" / "b.py").write_text("y = 3\n")
     assert ensure_consistent_cache(tmp_path, MODULES)
     assert not any(f.exists() for f in cached)
+
+
+_PROBE = """
+import json, cditm
+from cditm.laws import make_law
+config = cditm.Config()
+misses = {}
+for name in ("none", "damping", "winch"):
+    cditm.simulate(config, law=name, t_end=0.1)
+    kernel = make_law(name, config).kernel
+    misses[name] = len(kernel.stats.cache_misses)
+print(json.dumps(misses))
+"""
+
+
+def _cache_files() -> set[str]:
+    import cditm
+
+    root = Path(cditm.__file__).parent
+    return {str(p.relative_to(root)) for p in root.rglob("__pycache__/*.nb[ic]")}
+
+
+def test_a_second_process_compiles_nothing_and_the_cache_does_not_grow():
+    """Module-level loops: numba's cache key is stable, so new processes load, never compile."""
+    import json
+    import subprocess
+    import sys
+
+    def probe() -> dict[str, int]:
+        out = subprocess.run([sys.executable, "-c", _PROBE], check=True, capture_output=True,
+                             text=True)
+        return json.loads(out.stdout)
+
+    probe()  # may compile, if nothing did before
+    second = probe()
+    files = _cache_files()
+    third = probe()
+    assert second == third == {"none": 0, "damping": 0, "winch": 0}
+    assert files and _cache_files() == files

@@ -79,6 +79,7 @@ class Statics:
     attach: np.ndarray | None = None
     rest_pose: tuple[float, float] = (0.0, 0.0)
     length_names: tuple[str, ...] = ("L_PF", "L_PN", "L_PS")
+    kind: str = "cditm"
 
     @property
     def n_lines(self) -> int:
@@ -92,9 +93,12 @@ class Statics:
                 for k in range(self.n_lines) if self.delta[k] > self.F_s[k]]
 
     def balance_warning(self, tol: float = BALANCE_TOL) -> str | None:
-        """A line saying the payload is out of balance with the hoist plumb (set pre-tensions)."""
+        """A line saying the payload is out of balance with the hoist plumb (set pre-tensions).
+
+        None for a rider-block system, which leans at rest by design (its rest pose says how).
+        """
         horizontal = float(np.linalg.norm(self.residual[:2]))
-        if horizontal <= tol * max(1.0, self.hoist_tension):
+        if self.kind == "rbts" or horizontal <= tol * max(1.0, self.hoist_tension):
             return None
         pose = ", ".join(f"{math.degrees(a):.3g}" for a in self.rest_pose)
         return (f"the set pre-tensions do not hold the payload plumb: residual horizontal force "
@@ -311,5 +315,5 @@ def solve_statics(config: Config) -> Statics:
     return Statics(
         F_s=f, delta=delta, hoist_tension=hoist, directions=n, lengths=lengths,
         residual=residual, derived=tuple(derived + derived_delta), names=geo.names,
-        attach=geo.attach, rest_pose=pose, length_names=geo.length_names,
+        attach=geo.attach, rest_pose=pose, length_names=geo.length_names, kind=geo.kind,
     )

@@ -20,11 +20,19 @@ class Parser(argparse.ArgumentParser):
 
 
 def add_config_options(p: argparse.ArgumentParser) -> None:
-    """``--config``, ``--set`` and ``--json``."""
+    """``--config``, ``--mechanism``, ``--set`` and ``--json``."""
     p.add_argument("--config", metavar="FILE.toml", help="TOML file of parameters")
+    add_mechanism_option(p)
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                    help="override a parameter (repeatable; see 'cditm params')")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
+
+
+def add_mechanism_option(p: argparse.ArgumentParser) -> None:
+    """``--mechanism NAME|FILE.toml``."""
+    p.add_argument("--mechanism", metavar="NAME|FILE.toml",
+                   help="tagline mechanism: cditm (default), rbts, none, or a TOML file with a "
+                        "[mechanism] section (overrides the config's)")
 
 
 def add_batch_options(p: argparse.ArgumentParser) -> None:
@@ -36,8 +44,12 @@ def add_batch_options(p: argparse.ArgumentParser) -> None:
 
 
 def load_config(args: argparse.Namespace) -> Config:
-    """Configuration from ``--config`` then ``--set`` overrides."""
+    """Configuration from ``--config``, then ``--mechanism``, then ``--set`` overrides."""
     config = load_toml(args.config) if args.config else Config()
+    if getattr(args, "mechanism", None):
+        from cditm.mechanism import load_mechanism
+
+        config = config.replace(mechanism=load_mechanism(args.mechanism))
     changes = dict(parse_assignment(text) for text in args.overrides)
     return config.replace(**changes) if changes else config
 

@@ -10,6 +10,7 @@ from cditm.cli.common import (
     EXIT_STOPPED,
     add_batch_options,
     add_config_options,
+    add_mechanism_option,
     load_config,
     print_json,
 )
@@ -24,6 +25,7 @@ def register(sub: Any) -> None:
     p.add_argument("specs", nargs="*", metavar="NAME=VALUES",
                    help="v1,v2,... or start:stop:step (inclusive); several give a grid")
     p.add_argument("--config", metavar="FILE.toml", help="TOML file of parameters")
+    add_mechanism_option(p)
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                    help="fix a parameter (repeatable)")
     p.add_argument("--law", choices=law_names(), help="tension law (default damping)")
@@ -45,8 +47,13 @@ def register(sub: Any) -> None:
 
     p = sub.add_parser("compare", help="one scenario across laws: with vs without CDITM")
     add_config_options(p)
-    p.add_argument("--laws", default="none,constant,damping", metavar="A,B,...",
+    p.add_argument("--laws", default=None, metavar="A,B,...",
                    help="tension laws (default none,constant,damping; none is the baseline)")
+    p.add_argument("--law", choices=law_names(),
+                   help="tension law of every mechanism with --mechanisms (default damping)")
+    p.add_argument("--mechanisms", metavar="A,B,...",
+                   help="mechanisms side by side (cditm, rbts, none or FILE.toml), each under "
+                        "--law (default damping); the free pendulum is the baseline")
     p.add_argument("--t-end", type=float, metavar="S", help="duration [s] (default 30)")
     p.add_argument("--plot", metavar="FILE.png", help="overlaid swing figure")
     p.add_argument("--plot-reduction", metavar="FILE.png", help="reduction bar figure")
@@ -149,19 +156,40 @@ def cmd_paper(args: argparse.Namespace) -> int:
     return 0
 
 
+def _mechanisms_list(text: str) -> dict[str, Any]:
+    from cditm.errors import ConfigError
+    from cditm.mechanism import load_mechanism
+
+    names = [w.strip() for w in text.split(",")]
+    if not text.strip() or any(not w for w in names):
+        raise ConfigError(f"--mechanisms {text!r}: give a comma-separated list of mechanisms")
+    if len(set(names)) != len(names):
+        raise ConfigError(f"--mechanisms {text!r}: a mechanism is given twice")
+    return {name.removesuffix(".toml").rsplit("/", 1)[-1]: load_mechanism(name)
+            for name in names}
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
-    from cditm.studies.compare import compare
+    from cditm.errors import ConfigError
+    from cditm.studies.compare import compare, compare_mechanisms
 
     config = load_config(args)
-    run = load_run_settings(args.config).updated(t_end=args.t_end)
-    laws = _laws_list(args.laws)
+    run = load_run_settings(args.config).updated(t_end=args.t_end, law=args.law)
+    if args.mechanisms and args.laws:
+        raise ConfigError("give either --laws or --mechanisms, not both")
     for opt in ("plot", "plot_reduction"):
         if getattr(args, opt):
             from cditm.plotting import check_figure_path
 
             check_figure_path(getattr(args, opt), f"--{opt.replace('_', '-')}")
-    comp, rows = compare(config, laws, excitation=excitation_from_args(args), t_end=run.t_end,
-                         window_start=run.window_start)
+    if args.mechanisms:
+        comp, rows = compare_mechanisms(config, _mechanisms_list(args.mechanisms), run.law,
+                                        excitation=excitation_from_args(args),
+                                        t_end=run.t_end, window_start=run.window_start)
+    else:
+        comp, rows = compare(config, _laws_list(args.laws or "none,constant,damping"),
+                             excitation=excitation_from_args(args), t_end=run.t_end,
+                             window_start=run.window_start)
     if args.plot:
         from cditm.plotting_studies import plot_comparison
 
@@ -176,7 +204,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         return 0
     print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame psi_i "
           "[deg]; last column: the inertial range")
-    print(f"{'law':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
+    print(f"{'case':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
     for law, m in comp.metrics.items():
         print(f"{law:<10}{m['psi_i_max']:9.3f}{m['psi_i_min']:9.3f}{m['psi_i_range']:9.3f}"
               f"{m['psi_i_rms']:9.3f}{m['psi_i_inertial_range']:16.3f}")

@@ -113,23 +113,62 @@ def fill_rows(angles, rates, accels, pos, vel, acc, ship, rz, out):  # pragma: n
         _write_row(out, n, angles[n], rates[n], accels[n], pos[n], vel[n], acc[n], ship, rz, m)
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _regular_row(out, n, t, amp, omega, phase, ship, rz):  # pragma: no cover - compiled
+    """One row for pitch/roll ``theta_k = amp_k sin(omega t + phase_k)``, no yaw, fixed origin.
+
+    ``A = Ry^T Rx^T`` in closed form with its first and second partial derivatives in pitch
+    (a) and roll (b); ``A' = A_a a' + A_b b'``, ``A'' = A_a a'' + A_b b'' + A_aa a'^2 +
+    2 A_ab a' b' + A_bb b'^2`` (the same quantities as :func:`_write_row`, fewer operations).
+    """
+    sa, ca = math.sin(omega * t + phase[0]), math.cos(omega * t + phase[0])
+    sb, cb = math.sin(omega * t + phase[1]), math.cos(omega * t + phase[1])
+    a = amp[0] * sa
+    da, dda = amp[0] * omega * ca, -amp[0] * omega * omega * sa
+    b = amp[1] * sb
+    db, ddb = amp[1] * omega * cb, -amp[1] * omega * omega * sb
+    c1, s1 = math.cos(a), math.sin(a)
+    c2, s2 = math.cos(b), math.sin(b)
+    m = ((c2, s2 * s1, s2 * c1), (0.0, c1, -s1), (-s2, c2 * s1, c2 * c1))
+    ma = ((0.0, s2 * c1, -s2 * s1), (0.0, -s1, -c1), (0.0, c2 * c1, -c2 * s1))
+    mb = ((-s2, c2 * s1, c2 * c1), (0.0, 0.0, 0.0), (-c2, -s2 * s1, -s2 * c1))
+    maa = ((0.0, -s2 * s1, -s2 * c1), (0.0, -c1, s1), (0.0, -c2 * s1, -c2 * c1))
+    mbb = ((-c2, -s2 * s1, -s2 * c1), (0.0, 0.0, 0.0), (s2, -c2 * s1, -c2 * c1))
+    mab = ((0.0, c2 * c1, -c2 * s1), (0.0, 0.0, 0.0), (0.0, -s2 * c1, s2 * s1))
+    for p in range(ship.shape[0]):  # D, then the anchors
+        base = B_D if p == 0 else B_LINES + B_LINE_W * (p - 1)
+        for i in range(3):
+            r0 = 0.0
+            r1 = 0.0
+            r2 = 0.0
+            for j in range(3):
+                x = ship[p, j]
+                r0 += m[i][j] * x
+                r1 += (ma[i][j] * da + mb[i][j] * db) * x
+                r2 += (ma[i][j] * dda + mb[i][j] * ddb + maa[i][j] * da * da
+                       + 2.0 * mab[i][j] * da * db + mbb[i][j] * db * db) * x
+            if p == 0:
+                out[n, B_D + i] = r0
+                out[n, B_DV + i] = r1
+                out[n, B_DA + i] = r2
+            else:
+                out[n, base + i] = r0
+                out[n, base + 3 + i] = r1
+    for i in range(3):  # R02 = Rz(theta2z) A^T
+        for j in range(3):
+            out[n, B_R02 + 3 * i + j] = rz[i, 0] * m[j][0] + rz[i, 1] * m[j][1] + rz[i, 2] * m[j][2]
+        out[n, B_ORIGIN + i] = 0.0
+    out[n, B_ANGLES] = a
+    out[n, B_ANGLES + 1] = b
+    out[n, B_ANGLES + 2] = 0.0
+
+
 @njit(cache=True, nogil=True)
 def fill_rows_regular(i0, h, amp, omega, phase, ship, rz, out):  # pragma: no cover
     """Base-motion rows at ``(i0 + n) h`` for ``theta_k = amp_k sin(omega t + phase_k)``.
 
-    ``amp``, ``phase`` [rad] of pitch, roll and yaw; ``omega`` [rad/s]. The ship origin is fixed.
+    ``amp``, ``phase`` [rad] of pitch and roll (yaw must be zero); ``omega`` [rad/s]. The ship
+    origin is fixed.
     """
-    m = np.empty((15, 3, 3))
-    ang = np.zeros(3)
-    rate = np.zeros(3)
-    acc = np.zeros(3)
-    zero = np.zeros(3)
     for n in range(out.shape[0]):
-        t = (i0 + n) * h
-        for k in range(3):
-            arg = omega * t + phase[k]
-            s, c = math.sin(arg), math.cos(arg)
-            ang[k] = amp[k] * s
-            rate[k] = amp[k] * omega * c
-            acc[k] = -amp[k] * omega * omega * s
-        _write_row(out, n, ang, rate, acc, zero, zero, zero, ship, rz, m)
+        _regular_row(out, n, (i0 + n) * h, amp, omega, phase, ship, rz)

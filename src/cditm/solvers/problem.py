@@ -76,9 +76,13 @@ class Problem:
         """Output times [s]."""
         return np.arange(self.n_samples + 1) * self.sample_dt
 
-    def base_rows(self, i0: int, h: float, n: int) -> np.ndarray:
-        """Base motion at times ``(i0 + i) h``, ``i < n`` [s], in the row layout."""
-        out = np.empty((n, base_width(self.ship_points.shape[0] - 1)))
+    def base_rows(self, i0: int, h: float, n: int, out: np.ndarray | None = None) -> np.ndarray:
+        """Base motion at times ``(i0 + i) h``, ``i < n`` [s], in the row layout.
+
+        Written into ``out`` (at least ``n`` rows) when given, so a solver reuses one buffer.
+        """
+        width = base_width(self.ship_points.shape[0] - 1)
+        out = np.empty((n, width)) if out is None else out[:n]
         harmonic = getattr(self.excitation, "harmonic", None)
         spec = harmonic() if harmonic is not None else None
         if spec is not None:

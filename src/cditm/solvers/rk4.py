@@ -15,11 +15,14 @@ from typing import Any
 
 import numpy as np
 
-from cditm.core.layout import M_PSI_I_LIMIT, M_PSI_O_LIMIT, STATUS_OK
+from cditm.core.layout import M_PSI_I_LIMIT, M_PSI_O_LIMIT, STATUS_OK, base_width
 from cditm.errors import ConfigError
 from cditm.solvers.problem import Problem, Trajectory, stop_message
 
-CHUNK_STEPS = 8192  # steps per precomputed block of base motion
+# Steps per precomputed block of base motion: small enough that the block (2 rows per step,
+# 42 doubles each for three taglines) stays in the L2 cache between being written and read
+# (measured: 512 steps run the default case 1.5x faster than 8192).
+CHUNK_STEPS = 512
 DEFAULT_MAX_DT = 0.01  # [s]
 MIN_DT = 1e-6  # [s] the smallest step taken
 MAX_STEPS = 2_000_000_000  # steps per run
@@ -68,9 +71,10 @@ def solve_rk4(problem: Problem, dt: float | None = None) -> Trajectory:
     dy_last = np.empty_like(y)
     kernel = problem.law.kernel
     k, status = 0, STATUS_OK
+    buffer = np.empty((2 * min(CHUNK_STEPS, total) + 1, base_width(problem.lines.shape[0])))
     while k < total:
         m = min(CHUNK_STEPS, total - k)
-        base = problem.base_rows(2 * k, 0.5 * dt, 2 * m + 1)
+        base = problem.base_rows(2 * k, 0.5 * dt, 2 * m + 1, buffer)
         status, done = kernel(y, base, dt, k, m, stride, k + m == total, 0, problem.model,
                               problem.lines, problem.lp, out, dy_last)
         k += done
