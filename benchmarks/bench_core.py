@@ -1,22 +1,57 @@
-"""Speed of one default simulation (Table 1, damping law, 6 deg roll, 30 s).
+"""Speed of one default simulation (Table 1, damping law, 6 deg roll, 30 s) against its floor.
 
-Prints a table (or JSON with --json): warm wall time of ``cditm.simulate`` and where it goes
-(base-motion sampling, compiled RK4 loop, observations, result assembly), and the wall time of
-``cditm simulate`` in a fresh process (import, cached compile, run). Ratios are measured in the
-same run. Usage: ``python benchmarks/bench_core.py [--repeat N] [--json]``.
+Prints a table (or JSON with --json):
+
+- warm wall time of ``cditm.simulate`` and of the allocation-free floor (``floor_rk4.py``: the
+  same model and outputs in one hand-fused compiled function), measured interleaved in the
+  same process, best of the repeats, and their ratio (the target is <= 1.3);
+- where the simulate time goes: base-motion rows, the compiled RK4 loop, the rest (Python);
+- the cost against the number of taglines (custom mechanisms of 1 to 8 taglines): it must grow
+  at most linearly;
+- ``cditm simulate`` in a fresh process (import, cached kernels, run), three times.
+
+Usage: ``python benchmarks/bench_core.py [--repeat N] [--json]``.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import shutil
 import statistics
 import subprocess
 import sys
 import time
 
-from timing import best_and_median
+import numpy as np
+from floor_rk4 import floor_case, floor_run
+
+
+def interleaved(fns: dict[str, object], repeat: int, number: int = 10) -> dict[str, list[float]]:
+    """Per-call times [s] of each function, measured in alternation (same machine state)."""
+    times: dict[str, list[float]] = {name: [] for name in fns}
+    for fn in fns.values():
+        fn()  # warm-up
+    for _ in range(repeat):
+        for name, fn in fns.items():
+            t0 = time.perf_counter()
+            for _ in range(number):
+                fn()
+            times[name].append((time.perf_counter() - t0) / number)
+    return times
+
+
+def custom(n: int):
+    """A custom mechanism of ``n`` taglines at the payload, anchors spread around the jib tip."""
+    import cditm
+
+    lines = []
+    for k in range(n):
+        a = 2.0 * math.pi * k / n
+        lines.append(cditm.Tagline(anchor=(0.85 + 0.5 * math.cos(a), 0.5 * math.sin(a), 0.6),
+                                   F_s=10.0, delta=3.0))
+    return cditm.Mechanism(kind="custom", taglines=tuple(lines))
 
 
 def main() -> int:
@@ -25,51 +60,82 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
 
-    import numpy as np
-
     import cditm
     from cditm.laws import make_law
     from cditm.simulate import build_problem
     from cditm.solvers import rk4
 
     config = cditm.Config()
-    cditm.simulate(config)  # warm-up (loads or compiles the kernels)
-    rows = {}
-    rows["simulate (default 30 s)"] = best_and_median(lambda: cditm.simulate(config), args.repeat)
+    floor_args, floor_out = floor_case(config)
+    problem, _, _ = build_problem(config, make_law("damping", config),
+                                  cditm.RegularMotion.from_config(config), 30.0, 0.01)
+    chunk = rk4.CHUNK_STEPS
+    buffer = problem.base_rows(0, 0.005, 2 * chunk + 1)
+    out = np.empty((problem.n_rows, 3001))
+    dy = np.empty(problem.y0.size)
 
-    excitation = cditm.RegularMotion.from_config(config)
-    problem, _ = build_problem(config, make_law("damping", config), excitation, 30.0, 0.01)
-    times = np.arange(2 * 3000 + 1) * 0.005
-    rows["  base-motion sampling"] = best_and_median(lambda: problem.base_rows(times), args.repeat)
-    base = problem.base_rows(times)
-    states = np.empty((3001, 4))
+    def base_rows() -> None:
+        for k in range(0, 3000, chunk):
+            problem.base_rows(2 * k, 0.005, 2 * min(chunk, 3000 - k) + 1, buffer)
 
-    def kernel() -> None:
+    def loop() -> None:  # the compiled loop alone, on precomputed rows
         y = problem.y0.copy()
-        rk4._rk4_chunk(y, base, 0.01, 3000, 1, problem.params, problem.code, states, 1,
-                       problem.psi_o_limit)
+        for k in range(0, 3000, chunk):
+            m = min(chunk, 3000 - k)
+            problem.law.kernel(y, buffer, 0.01, k, m, 1, k + m == 3000, 0, problem.model,
+                               problem.lines, problem.lp, out, dy)
 
-    rows["  compiled RK4 loop"] = best_and_median(kernel, args.repeat)
-    rows["  solve_rk4 total"] = best_and_median(lambda: rk4.solve_rk4(problem), args.repeat)
-    result = cditm.simulate(config)
-    rows["to_xarray"] = best_and_median(result.to_xarray, args.repeat)
+    times = interleaved({
+        "simulate": lambda: cditm.simulate(config),
+        "floor": lambda: floor_run(*floor_args, floor_out),
+        "base": base_rows,
+        "loop": loop,
+    }, args.repeat)
+    best = {name: min(v) for name, v in times.items()}
+    median = {name: statistics.median(v) for name, v in times.items()}
+    r = cditm.simulate(config)
+    agree = max(float(np.max(np.abs(floor_out[i] - r[name]))) for i, name in enumerate(
+        ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial")))
+    rows = {
+        "simulate (default 30 s)": (best["simulate"], median["simulate"]),
+        "floor (allocation-free RK4)": (best["floor"], median["floor"]),
+        "  base-motion rows": (best["base"], median["base"]),
+        "  compiled RK4 loop": (best["loop"], median["loop"]),
+        "  the rest (Python)": (best["simulate"] - best["base"] - best["loop"],
+                                median["simulate"] - median["base"] - median["loop"]),
+    }
+    scaling = {}
+    n_times = interleaved({n: (lambda m=custom(n): cditm.simulate(config, mechanism=m))
+                           for n in (1, 2, 3, 4, 6, 8)}, max(5, args.repeat // 3))
+    for n, v in n_times.items():
+        scaling[n] = min(v)
 
     exe = shutil.which("cditm") or f"{sys.executable} -m cditm"
     fresh = []
     for _ in range(3):
         t0 = time.perf_counter()
-        subprocess.run([*exe.split(), "simulate", "--json"], check=True,
-                       capture_output=True)
+        subprocess.run([*exe.split(), "simulate", "--json"], check=True, capture_output=True)
         fresh.append(time.perf_counter() - t0)
     rows["fresh process: cditm simulate"] = (min(fresh), statistics.median(fresh))
 
-    out = {name: {"best_ms": 1e3 * b, "median_ms": 1e3 * m} for name, (b, m) in rows.items()}
+    doc = {
+        "times_ms": {name: {"best": 1e3 * b, "median": 1e3 * m} for name, (b, m) in rows.items()},
+        "ratio_simulate_to_floor": best["simulate"] / best["floor"],
+        "floor_agreement_deg": agree,
+        "taglines_ms": {str(n): 1e3 * t for n, t in scaling.items()},
+        "taglines_ratio_to_3": {str(n): t / scaling[3] for n, t in scaling.items()},
+    }
     if args.json:
-        print(json.dumps(out, indent=2))
-    else:
-        print(f"{'what':<34}{'best [ms]':>12}{'median [ms]':>14}")
-        for name, v in out.items():
-            print(f"{name:<34}{v['best_ms']:>12.2f}{v['median_ms']:>14.2f}")
+        print(json.dumps(doc, indent=2))
+        return 0
+    print(f"{'what':<34}{'best [ms]':>12}{'median [ms]':>14}")
+    for name, v in doc["times_ms"].items():
+        print(f"{name:<34}{v['best']:>12.3f}{v['median']:>14.3f}")
+    print(f"ratio simulate / floor (best): {doc['ratio_simulate_to_floor']:.2f} "
+          f"(target <= 1.3); the two agree to {agree:.1e} deg")
+    print(f"{'taglines':<10}{'best [ms]':>12}{'/ 3 taglines':>14}")
+    for n, t in scaling.items():
+        print(f"{n:<10}{1e3 * t:>12.3f}{t / scaling[3]:>14.2f}")
     return 0
 
 

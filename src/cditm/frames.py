@@ -12,6 +12,8 @@ All functions are pure; angles in radians, lengths in metres.
 
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -141,22 +143,35 @@ def jib_axes(config: Config) -> tuple[np.ndarray, np.ndarray]:
     return np.array([np.cos(th), 0.0, np.sin(th)]), np.array([0.0, 1.0, 0.0])
 
 
+GEOMETRY_PARAMS = ("L_O2D", "L_O2E", "L_EF", "L_O2H", "L_HM", "L_MN", "Lx", "Ly", "Lz",
+                   "beta1", "beta2", "theta2y", "theta2z")
+
+
 def crane_geometry(config: Config) -> CraneGeometry:
-    """Crane-frame points from the configuration (docs/model.md, "Anchor points")."""
-    th = config.rad("theta2y")
-    b1 = config.rad("beta1")
-    b2 = config.rad("beta2")
-    j, lat = jib_axes(config)
-    d = config.L_O2D * j
-    e = config.L_O2E * j
-    f = e + config.L_EF * np.array([np.cos(th - b1), 0.0, np.sin(th - b1)])
-    h = config.L_O2H * j
-    m = h + config.L_HM * lat
-    n = m + config.L_MN * (np.cos(b2) * lat + np.sin(b2) * j)
-    r = h - config.L_HM * lat
-    s = r + config.L_MN * (-np.cos(b2) * lat + np.sin(b2) * j)
-    return CraneGeometry(
-        D=d, E=e, F=f, H=h, M=m, N=n, R=r, S=s,
-        ship_offset=np.array([config.Lx, config.Ly, config.Lz]),
-        slew=config.rad("theta2z"),
-    )
+    """Crane-frame points from the configuration (docs/model.md, "Anchor points").
+
+    Memoised on the geometry parameters (a batch varying the motion or the tensions reuses
+    it); the arrays are read-only.
+    """
+    return _crane_geometry(tuple(getattr(config, name) for name in GEOMETRY_PARAMS))
+
+
+@functools.lru_cache(maxsize=256)
+def _crane_geometry(values: tuple[float, ...]) -> CraneGeometry:
+    g = dict(zip(GEOMETRY_PARAMS, values, strict=True))
+    th, b1, b2 = (math.radians(g[n]) for n in ("theta2y", "beta1", "beta2"))
+    j = np.array([np.cos(th), 0.0, np.sin(th)])  # jib axis (as jib_axes)
+    lat = np.array([0.0, 1.0, 0.0])
+    d = g["L_O2D"] * j
+    e = g["L_O2E"] * j
+    f = e + g["L_EF"] * np.array([np.cos(th - b1), 0.0, np.sin(th - b1)])
+    h = g["L_O2H"] * j
+    m = h + g["L_HM"] * lat
+    n = m + g["L_MN"] * (np.cos(b2) * lat + np.sin(b2) * j)
+    r = h - g["L_HM"] * lat
+    s = r + g["L_MN"] * (-np.cos(b2) * lat + np.sin(b2) * j)
+    points = {"D": d, "E": e, "F": f, "H": h, "M": m, "N": n, "R": r, "S": s,
+              "ship_offset": np.array([g["Lx"], g["Ly"], g["Lz"]])}
+    for value in points.values():
+        value.flags.writeable = False
+    return CraneGeometry(**points, slew=math.radians(g["theta2z"]))

@@ -116,9 +116,10 @@ def build_problem(
     base0 = problem.base_rows(0, 0.0, 1)[0]
     law_y0 = law.initial_states(statics, _lengths_at(base0, swing, lines, config, n_lines))
     y0 = np.concatenate([swing, law_y0])
-    rows, _ = output_layout(law, geo, y0.size)
+    rows, units = output_layout(law, geo, y0.size)
     n_rows = y0.size + N_CORE + 3 * n_lines + len(law.output_variables(geo.names))
-    problem = dataclasses.replace(problem, y0=y0, n_rows=n_rows, output_rows=rows)
+    problem = dataclasses.replace(problem, y0=y0, n_rows=n_rows, output_rows=rows,
+                                  output_units=units)
     _ = problem.n_samples  # validates t_end against sample_dt before any work
     return problem, statics, geo
 
@@ -250,7 +251,7 @@ def assemble_result(
     """Views of the trajectory's rows as named output variables (no copies)."""
     out = traj.out
     n_state = problem.y0.size
-    _, units = output_layout(law, geo, n_state)
+    units = problem.output_units
     data = {name: out[row] for name, row in problem.output_rows.items()
             if name not in OPTIONAL or np.any(out[row])}
     n = geo.n_lines

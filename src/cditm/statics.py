@@ -22,15 +22,17 @@ lengths, directions and the hoist tension are those of the rest pose.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from cditm.config import Config
 from cditm.errors import StaticsError
-from cditm.frames import crane_geometry
+from cditm.frames import GEOMETRY_PARAMS, crane_geometry
 from cditm.mechanism import MechanismGeometry, resolve
 
 TAGLINES = ("I", "II", "III")  # the CDITM's taglines
@@ -130,8 +132,11 @@ def _min_norm_nonnegative(a: np.ndarray, b: np.ndarray) -> np.ndarray | None:
     which tagline would have to push). Otherwise the minimum-norm solution ``pinv(a) b`` when
     it is non-negative; else the best over the supports (at most 2^8 small least-squares).
     """
-    if a.shape == (2, 2) and abs(np.linalg.det(a)) > 1e-12:
-        return np.linalg.solve(a, b)
+    if a.shape == (2, 2):
+        det = a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]
+        if abs(det) > 1e-12:  # Cramer's rule
+            return np.array([(b[0] * a[1, 1] - a[0, 1] * b[1]) / det,
+                             (a[0, 0] * b[1] - b[0] * a[1, 0]) / det])
     tol = 1e-9 * max(1.0, float(np.abs(b).max(initial=0.0)))
     x = np.linalg.pinv(a) @ b
     if np.linalg.norm(a @ x - b) <= tol and np.all(x >= -tol):
@@ -164,7 +169,7 @@ def _derive_pretensions(geo: MechanismGeometry, a_all: np.ndarray) -> tuple[np.n
     given = np.flatnonzero(~np.isnan(f))
     b = -(a_all[:, given] @ f[given]) if given.size else np.zeros(2)
     a = a_all[:, unknown]
-    if geo.kind == "cditm" and abs(np.linalg.det(a)) < 1e-12:
+    if geo.kind == "cditm" and abs(a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]) < 1e-12:
         raise StaticsError(
             "taglines II and III are parallel in plan view (L_HM, L_MN, beta2): the static "
             "pre-tensions F2s, F3s are undetermined")
@@ -265,8 +270,15 @@ def _rest_pose(geo: MechanismGeometry, f: np.ndarray, d: np.ndarray, config: Con
         f"anchors)")
 
 
+STATICS_PARAMS = (*GEOMETRY_PARAMS, "L_PD", "m_P", "g", "F1s", "F2s", "F3s", "delta1",
+                  "delta2", "delta3")
+
+
 def solve_statics(config: Config) -> Statics:
     """Pre-tensions, band half-widths, rest pose and hoist tension (module docstring).
+
+    Memoised on the parameters it depends on (a batch varying the ship motion or a law's
+    gains reuses it); the arrays are read-only.
 
     Raises
     ------
@@ -274,6 +286,21 @@ def solve_statics(config: Config) -> Statics:
         If a tagline has no length or lies along the hoist, a derived pre-tension comes out
         <= 0, no rest pose exists, or the hoist would have to push.
     """
+    return _solve_statics(tuple(getattr(config, n) for n in STATICS_PARAMS), config.mechanism)
+
+
+@functools.lru_cache(maxsize=256)
+def _solve_statics(values: tuple, mechanism: Any) -> Statics:
+    # a configuration holding just what the statics depend on (the rest at defaults)
+    statics = _statics(Config(**dict(zip(STATICS_PARAMS, values, strict=True)),
+                              mechanism=mechanism))
+    for value in vars(statics).values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return statics
+
+
+def _statics(config: Config) -> Statics:
     geo = resolve(config)
     d = crane_geometry(config).D
     length = config.L_PD

@@ -20,6 +20,9 @@ sin psi_o cos psi_i]``. The hoist tension is the radial component of the pin for
 the full tagline forces: ``F_R = m u . a_f + m L (cos^2 psi_o psi_i'^2 + psi_o'^2)``,
 ``a_f = (sum_k T_k n_k - m D'') / m - g z0`` (for taglines at the payload, eq. 18's multiplier).
 
+Everything in :func:`evaluate` also accepts complex numbers, comparing real parts only, so the
+complex-step method differentiates the very same code (:mod:`cditm.linear`).
+
 The tension law enters through three compiled functions passed in by the law's own module:
 ``tension(k, y, lines, lp, length, ldot)`` returns the demand of tagline k before clamping at
 zero (a tagline cannot push); ``derivatives(y, lines, lp, obs, dy, n_lines)`` writes the law's
@@ -31,6 +34,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from cditm.core.layout import (
@@ -71,15 +75,29 @@ DEG = 180.0 / math.pi
 
 
 @njit(cache=True, nogil=True, inline="always")
+def clip(x, lo, hi):  # pragma: no cover - compiled
+    """``x`` clipped to ``[lo, hi]``, comparing real parts (complex-step safe)."""
+    if x.real < lo:
+        return lo + 0.0 * x
+    if x.real > hi:
+        return hi + 0.0 * x
+    return x
+
+
+@njit(cache=True, nogil=True, inline="always")
 def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # pragma: no cover
-    """Write ``dy/dt`` of state ``y`` and the scratch observations at base row ``row``."""
+    """Write ``dy/dt`` of state ``y`` and the scratch observations at base row ``row``.
+
+    Works for complex ``y``, ``base``, ``dy``, ``obs`` as well (the complex-step derivatives of
+    the linearisation): only NumPy functions and comparisons of real parts.
+    """
     length = model[M_L]
     mass = model[M_M]
     grav = model[M_G]
     n_lines = int(model[M_N])
     psi_i, psi_o, wi, wo = y[0], y[1], y[2], y[3]
-    ci, si = math.cos(psi_i), math.sin(psi_i)
-    co, so = math.cos(psi_o), math.sin(psi_o)
+    ci, si = np.cos(psi_i), np.sin(psi_i)
+    co, so = np.cos(psi_o), np.sin(psi_o)
     ux, uy, uz = co * si, -so, -co * ci
     dux = co * ci * wi - so * si * wo  # du/dt = du/dpsi_i psi_i' + du/dpsi_o psi_o'
     duy = -co * wo
@@ -98,7 +116,7 @@ def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # 
         ax = base[row, c] - (dx + arm * ux)
         ay = base[row, c + 1] - (dyy + arm * uy)
         az = base[row, c + 2] - (dz + arm * uz)
-        lk = math.sqrt(ax * ax + ay * ay + az * az)
+        lk = np.sqrt(ax * ax + ay * ay + az * az)
         nx, ny, nz = ax / lk, ay / lk, az / lk  # eq. 17 direction cosines
         ldot = (
             nx * (base[row, c + 3] - (vx + arm * dux))
@@ -106,7 +124,7 @@ def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # 
             + nz * (base[row, c + 5] - (vz + arm * duz))
         )
         demand = tension(k, y, lines, lp, lk, ldot)
-        t = demand if demand > 0.0 else 0.0
+        t = demand if demand.real > 0.0 else 0.0 * demand  # a tagline cannot push
         lever = t * lines[k, L_LEVER]
         fsx += lever * nx
         fsy += lever * ny
@@ -145,12 +163,13 @@ def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # 
 def write_sample(outputs, y, base, row, model, lines, lp, obs, out, j):  # pragma: no cover
     """Write sample ``j`` of ``out`` from state ``y`` and the observations of its evaluation.
 
-    Returns whether every value written is finite.
+    Returns whether the hoist tension is finite: the loop checks the state after every step,
+    and every other output is a bounded function of a finite state, except the hoist tension,
+    which grows with the mass and the swing rates.
     """
     length = model[M_L]
     n_lines = int(model[M_N])
     n_state = y.size
-    finite = True
     for q in range(n_state):
         out[q, j] = y[q]
     c = n_state
@@ -180,10 +199,7 @@ def write_sample(outputs, y, base, row, model, lines, lp, obs, out, j):  # pragm
         out[c + N_CORE + 2 * n_lines + k, j] = obs[o + O_DEMAND] + 0.0
     first_law = c + N_CORE + 3 * n_lines
     outputs(y, obs, lines, lp, out, first_law, j, n_lines)
-    for q in range(out.shape[0]):
-        if not math.isfinite(out[q, j]):
-            finite = False
-    return finite
+    return math.isfinite(obs[O_HOIST])
 
 
 @njit(cache=True, nogil=True)

@@ -5,7 +5,8 @@ A law is a small frozen object (one module each under :mod:`cditm.laws`). It dec
 - ``name`` and ``description``; ``parameters``: the configuration parameters it reads;
 - ``kernel``: its compiled RK4 chunk loop, a module-level wrapper around
   :func:`cditm.core.rk4.chunk_body` with the law's own compiled ``tension``, ``derivatives``
-  and ``outputs`` functions (signatures in :mod:`cditm.core.pendulum`);
+  and ``outputs`` functions (signatures in :mod:`cditm.core.pendulum`), and ``rhs``, one
+  evaluation of :func:`cditm.core.pendulum.evaluate` (real or complex, for linearisation);
 - :meth:`~TensionLaw.n_states` and :meth:`~TensionLaw.state_names`: the states it integrates
   besides the swing;
 - :meth:`~TensionLaw.law_parameters`: its kernel parameter vector;
@@ -45,7 +46,8 @@ class TensionLaw:
     parameters: ClassVar[tuple[str, ...]] = ()
     uses_taglines: ClassVar[bool] = True  # False: no tension (no statics needed)
     report_key: ClassVar[str] = ""  # summary entry of :meth:`report` (empty: none)
-    kernel: ClassVar[Any] = None
+    kernel: ClassVar[Any] = None  # compiled RK4 chunk loop (module-level wrapper)
+    rhs: ClassVar[Any] = None  # compiled single evaluation, complex-step capable
 
     def n_states(self, n_lines: int) -> int:
         """Number of the law's own states for ``n_lines`` taglines."""

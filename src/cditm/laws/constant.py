@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from numba import njit
 
 from cditm.core.layout import L_FS
-from cditm.core.pendulum import no_outputs, no_states
+from cditm.core.pendulum import evaluate, no_outputs, no_states
 from cditm.core.rk4 import chunk_body
 from cditm.laws.base import TensionLaw
 
@@ -16,6 +16,12 @@ from cditm.laws.base import TensionLaw
 def tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     """The pre-tension F_ks [N] (eq. 24 with a zero band)."""
     return lines[k, L_FS]
+
+
+@njit(cache=True, nogil=True)
+def rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    """One evaluation of this law's right-hand side (:func:`cditm.core.pendulum.evaluate`)."""
+    evaluate(tension, no_states, y, base, row, model, lines, lp, dy, obs)
 
 
 @njit(cache=True, nogil=True)
@@ -33,3 +39,4 @@ class ConstantTension(TensionLaw):
     name = "constant"
     description = "every tagline holds its static pre-tension F_s"
     kernel = staticmethod(chunk)
+    rhs = staticmethod(rhs)

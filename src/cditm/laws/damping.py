@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 from cditm.core.layout import L_DELTA, L_FS
-from cditm.core.pendulum import no_outputs, no_states
+from cditm.core.pendulum import clip, evaluate, no_outputs, no_states
 from cditm.core.rk4 import chunk_body
 from cditm.laws.base import TensionLaw
 from cditm.statics import Statics
@@ -25,7 +25,13 @@ LP_C = 0  # damping gain c_damp [N s/m]
 def tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     """Eq. 24, ideal form [N]."""
     delta = lines[k, L_DELTA]
-    return lines[k, L_FS] + min(max(lp[LP_C] * ldot, -delta), delta)
+    return lines[k, L_FS] + clip(lp[LP_C] * ldot, -delta, delta)
+
+
+@njit(cache=True, nogil=True)
+def rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    """One evaluation of this law's right-hand side (:func:`cditm.core.pendulum.evaluate`)."""
+    evaluate(tension, no_states, y, base, row, model, lines, lp, dy, obs)
 
 
 @njit(cache=True, nogil=True)
@@ -44,6 +50,7 @@ class DampingTension(TensionLaw):
     description = "eq. 24: F_s + clip(c_damp dL/dt, -delta, delta), the damping-based band"
     parameters = ("c_damp",)
     kernel = staticmethod(chunk)
+    rhs = staticmethod(rhs)
 
     def law_parameters(self, statics: Statics | None) -> np.ndarray:
         return np.array([self.config.c_damp])

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 from numba import njit
 
-from cditm.core.pendulum import no_outputs, no_states
+from cditm.core.pendulum import evaluate, no_outputs, no_states
 from cditm.core.rk4 import chunk_body
 from cditm.laws.base import TensionLaw
 
@@ -15,6 +15,12 @@ from cditm.laws.base import TensionLaw
 def tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     """No tagline pulls."""
     return 0.0
+
+
+@njit(cache=True, nogil=True)
+def rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    """One evaluation of this law's right-hand side (:func:`cditm.core.pendulum.evaluate`)."""
+    evaluate(tension, no_states, y, base, row, model, lines, lp, dy, obs)
 
 
 @njit(cache=True, nogil=True)
@@ -33,3 +39,4 @@ class NoTaglines(TensionLaw):
     description = "no CDITM: a free spherical pendulum on the moving jib tip"
     uses_taglines = False
     kernel = staticmethod(chunk)
+    rhs = staticmethod(rhs)

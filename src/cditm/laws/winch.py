@@ -52,6 +52,7 @@ from cditm.core.layout import (
     O_LINES,
     O_T,
 )
+from cditm.core.pendulum import clip, evaluate
 from cditm.core.rk4 import chunk_body
 from cditm.laws.base import TensionLaw
 from cditm.laws.winch_report import slack_warnings, winch_report
@@ -110,23 +111,23 @@ def _winch_derivatives(tracking, y, lines, lp, obs, dy, n_lines):  # pragma: no 
         fs = lines[k, L_FS]
         delta = lines[k, L_DELTA]
         if tracking:
-            ref = fs + min(max(lp[LP_C_DAMP] * ldot, -delta), delta)
+            ref = fs + clip(lp[LP_C_DAMP] * ldot, -delta, delta)
             w_cmd = -(ldot + gain * (t - ref)) / r
         else:
             lo = fs - delta
             hi = fs + delta
-            if t > hi:
-                ref = hi
+            if t.real > hi:
+                ref = hi + 0.0 * t
                 w_cmd = -(ldot + gain * (t - hi)) / r
-            elif t < lo:
-                ref = lo
+            elif t.real < lo:
+                ref = lo + 0.0 * t
                 w_cmd = -(ldot + gain * (t - lo)) / r
             else:
                 ref = t
-                w_cmd = 0.0
-        w_cmd = min(max(w_cmd, -w_lim), w_lim)
+                w_cmd = 0.0 * t
+        w_cmd = clip(w_cmd, -w_lim, w_lim)
         tau = r * t + fric * w + inertia * lp[LP_SPEED_BW] * (w_cmd - w)
-        tau = min(max(tau, -tau_lim), tau_lim)
+        tau = clip(tau, -tau_lim, tau_lim)
         dy[N_SWING_STATES + k] = w
         dy[N_SWING_STATES + n_lines + k] = (tau - fric * w - r * t) / inertia
         obs[o + S_STRETCH] = obs[o + O_DEMAND] / lp[LP_K]
@@ -165,6 +166,18 @@ def outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - comp
 
 
 @njit(cache=True, nogil=True)
+def rhs_deadband(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    """One evaluation of ``winch-deadband``'s right-hand side."""
+    evaluate(tension, deadband_derivatives, y, base, row, model, lines, lp, dy, obs)
+
+
+@njit(cache=True, nogil=True)
+def rhs_tracking(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    """One evaluation of ``winch-tracking``'s right-hand side."""
+    evaluate(tension, tracking_derivatives, y, base, row, model, lines, lp, dy, obs)
+
+
+@njit(cache=True, nogil=True)
 def chunk_deadband(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
                    dy_last):  # pragma: no cover - compiled
     """RK4 chunk loop of ``winch-deadband`` (:func:`cditm.core.rk4.chunk_body`)."""
@@ -189,6 +202,7 @@ class WinchDeadband(TensionLaw):
     parameters = WINCH_PARAMS
     report_key = "winch"
     kernel = staticmethod(chunk_deadband)
+    rhs = staticmethod(rhs_deadband)
     control = "deadband"
 
     def n_states(self, n_lines: int) -> int:
@@ -260,4 +274,5 @@ class WinchTracking(WinchDeadband):
     description = "winch-driven elastic taglines (eqs. 22-23) tracking the eq. 24 command"
     parameters = (*WINCH_PARAMS, "c_damp")
     kernel = staticmethod(chunk_tracking)
+    rhs = staticmethod(rhs_tracking)
     control = "tracking"

@@ -46,6 +46,8 @@ class Problem:
         Rows of the output array (states, then output columns).
     output_rows : dict of str to int
         Row of each named output variable in that array.
+    output_units : dict of str to (str, str)
+        Unit and description of each named output variable.
     """
 
     law: Any
@@ -60,6 +62,7 @@ class Problem:
     sample_dt: float
     n_rows: int
     output_rows: dict = field(default_factory=dict)
+    output_units: dict = field(default_factory=dict)
 
     @property
     def n_samples(self) -> int:
