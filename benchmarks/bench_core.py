@@ -25,6 +25,7 @@ import sys
 import time
 
 import numpy as np
+
 from floor_rk4 import floor_case, floor_run
 
 
