@@ -106,8 +106,9 @@ def main() -> int:
                                 median["simulate"] - median["base"] - median["loop"]),
     }
     scaling = {}
-    n_times = interleaved({n: (lambda m=custom(n): cditm.simulate(config, mechanism=m))
-                           for n in (1, 2, 3, 4, 6, 8)}, max(5, args.repeat // 3))
+    mechanisms = {n: custom(n) for n in (1, 2, 3, 4, 6, 8)}
+    n_times = interleaved({n: (lambda m=m: cditm.simulate(config, mechanism=m))
+                           for n, m in mechanisms.items()}, max(5, args.repeat // 3))
     for n, v in n_times.items():
         scaling[n] = min(v)
 
