@@ -1,6 +1,6 @@
 """A MuJoCo model of the CDITM payload, driven the way a MuJoCo user would drive it.
 
-The system (model.md sections 1-5) as MuJoCo bodies:
+The system (docs/model.md sections 1-5) as MuJoCo bodies:
 
 - ``ship``: the ship frame, on a roll hinge about y0 (and, if pitch is non-zero, a pitch hinge
   about x1 below it), so that a point X1 fixed in the ship sits at ``R01^T X1`` (eq. 3;

@@ -1,8 +1,8 @@
 """The "straightforward SciPy" baseline: a NumPy right-hand side of the CDITM equations.
 
-This is what a careful user would write from the paper and shared/design/model.md, without
+This is what a careful user would write from the paper and docs/model.md, without
 the cditm package: the state is the inertial swing ``[psi_i, psi_o, psi_i', psi_o']``
-(model.md section 4), the jib tip D, its acceleration D'' and the tagline anchors F, N, S are
+(docs/model.md section 4), the jib tip D, its acceleration D'' and the tagline anchors F, N, S are
 recomputed on every call from the ship angles and their exact derivatives (eq. 5, passive
 rotations of eq. 2), the tension follows the eq. 24 damping law, and ``scipy.integrate.solve_ivp``
 (RK45 or DOP853) integrates it with output every ``dt_out``. Nothing from ``cditm`` is imported
@@ -63,7 +63,7 @@ class Case:
 
 
 def crane_points(theta2y, beta1, beta2, L_O2D, L_O2E, L_EF, L_O2H, L_HM, L_MN):
-    """D, F, N, S in the crane frame (model.md section 2), angles in rad."""
+    """D, F, N, S in the crane frame (docs/model.md section 2), angles in rad."""
     j = np.array([math.cos(theta2y), 0.0, math.sin(theta2y)])
     lat = np.array([0.0, 1.0, 0.0])
     D = L_O2D * j

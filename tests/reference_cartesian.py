@@ -1,7 +1,8 @@
 """Independent cross-check model of the CDITM payload, in Cartesian coordinates.
 
 Paper: "Modeling and Analysis of Offshore Crane Retrofitted With Cable-Driven Inverted
-Tetrahedron Mechanism" (IEEE Access), with the conventions of shared/design/model.md.
+Tetrahedron Mechanism" (IEEE Access), with the
+conventions of docs/model.md.
 
 Unlike the paper's swing-angle equations (eqs. 13-21), the state here is the inertial position P
 and velocity V of the payload. The hoist |P - D(t)| = L_PD is a holonomic constraint whose
@@ -66,7 +67,7 @@ def rot(axis, a):
 
 
 def anchor_points_crane(params=None):
-    """Crane-frame points D, E, F, H, M, N, R, S of model.md section 2 (the paper's Fig. 2)."""
+    """Crane-frame points D, E, F, H, M, N, R, S of docs/model.md section 2 (the paper's Fig. 2)."""
     p = _params(params)
     t2y, b1, b2 = (math.radians(p[k]) for k in ("theta2y", "beta1", "beta2"))
     j = np.array([math.cos(t2y), 0.0, math.sin(t2y)])
@@ -126,7 +127,7 @@ class _Kinematics:
         self.h = period / 1000.0  # FD step: truncation ~ (w h)^6 / 140 ~ 4e-16, relative
 
     def angles(self, t):
-        """theta1x (pitch), theta1y (roll) in rad, regular excitation of model.md section 6."""
+        """theta1x (pitch), theta1y (roll) in rad, regular excitation of docs/model.md section 6."""
         s = np.sin(self.w * t)
         return self.ax * s, self.ay * s
 
@@ -158,7 +159,7 @@ class _Kinematics:
 
 
 def _forces(p, law, pre, deltas, P, V, A, Av):
-    """Tagline tensions T_k and total tagline force (eqs. 9, 17, 24, model.md section 5)."""
+    """Tagline tensions T_k and total tagline force (eqs. 9, 17, 24, docs/model.md section 5)."""
     d = A - P
     Lk = np.linalg.norm(d, axis=1)
     u = d / Lk[:, None]
@@ -251,7 +252,7 @@ MAX_LINES = 8
 def cditm_lines(params=None, attach=0.0):
     """The CDITM's taglines I, II, III as data for `reference_solve_lines`.
 
-    Anchors F, N, S in the crane frame (model.md section 2), pre-tensions F1s and the statics'
+    Anchors F, N, S in the crane frame (docs/model.md section 2), pre-tensions F1s and the statics'
     F2s, F3s (`static_pretensions`), half-widths delta_k = delta1 F_ks / F1s as in
     `reference_solve`, all attached at `attach` m from the payload along the hoist line.
     """
@@ -291,7 +292,7 @@ def _line_arrays(lines, L):
 
 
 def _tensions(law, Fs, deltas, c_damp, dL):
-    """Tension laws (model.md section 5), each line with its own F_s and delta; T >= 0."""
+    """Tension laws (docs/model.md section 5), each line with its own F_s and delta; T >= 0."""
     if law == "none":
         return np.zeros_like(Fs)
     if law == "constant":
@@ -426,7 +427,7 @@ def reference_solve_lines(lines, law="damping", pitch_amp_deg=0.0, roll_amp_deg=
 
 
 def self_check():
-    """Pre-tensions against model.md section 2, and FD velocities against complex step."""
+    """Pre-tensions against docs/model.md section 2, and FD velocities against complex step."""
     F2s, F3s = static_pretensions()
     assert abs(F2s - 10.94) < 5e-3 and abs(F3s - F2s) < 1e-12, (F2s, F3s)
     assert abs(11.0 * F2s / 40.0 - 3.01) < 5e-3

@@ -182,3 +182,17 @@ def test_reduction_of_a_zero_baseline_is_nan():
 
     assert math.isnan(reduction(1.0, 0.0))
     assert reduction(1.0, 4.0) == 0.75
+
+
+def test_a_swing_over_the_top_stops_at_the_in_plane_limit_instead_of_wrapping():
+    """A 45-deg, 1-s roll throws the payload round: the run stops at 85 deg in plane (it used
+    to report a 359.8-deg 'range' of a wrapped angle as a finished run)."""
+    from cditm.cli import main
+
+    r = cditm.simulate(Config(theta1y_amp=45.0, period=1.0), law="none", t_end=5.0)
+    assert r.status == layout.STATUS_PSI_I_LIMIT
+    assert "in-plane swing psi_i reached" in r.message
+    assert np.max(np.abs(r["psi_i_inertial"])) <= 85.0
+    assert np.ptp(r["psi_i"]) < 180.0  # no wrapped angle in what was kept
+    assert main(["simulate", "--law", "none", "--set", "theta1y_amp=45", "--set", "period=1",
+                 "--t-end", "5"]) == 3

@@ -64,7 +64,7 @@ def test_payload_position_matches_paper_eqs_6_to_8_at_zero_slew():
 
 
 def test_slew_turns_about_the_deck_not_the_vertical():
-    """model.md section 1: R02 = Rz(theta2z) R01, so the luff against the deck is theta2y
+    """docs/model.md section 1: R02 = Rz(theta2z) R01, so the luff against the deck is theta2y
     whatever the slew and the ship's attitude (eq. 4 as printed would tilt it)."""
     rng = np.random.default_rng(7)
     for slew in (0.0, 35.0, 90.0, -140.0):
@@ -146,7 +146,7 @@ def test_swing_angles_invert_the_unit_vector(psi_i, psi_o):
 
 
 def test_crane_frame_swing_of_a_plumb_payload_is_the_roll():
-    """A payload hanging plumb reads the roll angle on a jib encoder (model.md section 3)."""
+    """A payload hanging plumb reads the roll angle on a jib encoder (docs/model.md section 3)."""
     c = Config()
     motion = RegularMotion.from_config(c).sample(np.array([1.5]))  # at peak roll, 6 deg
     r = np.array([[0.0, 0.0, -c.L_PD]])

@@ -109,7 +109,7 @@ def test_sea_state_table():
     for s in SEA_STATES:
         if s.hs is not None:
             assert s.hs_min <= s.hs <= s.hs_max
-    assert (sea_state(4).hs_min, sea_state(4).hs_max) == (1.25, 2.5)  # model.md section 6
+    assert (sea_state(4).hs_min, sea_state(4).hs_max) == (1.25, 2.5)  # docs/model.md section 6
     assert (sea_state(6).hs_min, sea_state(6).hs_max) == (4.0, 6.0)
     with pytest.raises(ConfigError, match="0-9"):
         sea_state(10)

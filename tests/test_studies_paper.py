@@ -3,6 +3,7 @@ report's numbers are the computed ones."""
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
@@ -13,7 +14,9 @@ import cditm
 from cditm.studies import paper as P
 from cditm.studies.report import NOT_AVAILABLE, write_paper_report
 
-PAPER = Path("/work/shared/paper/cditm_paper.md")
+# The paper's text is not part of the project; point CDITM_PAPER_TEXT at a Markdown copy of it
+# to check the quoted claims against the paper itself.
+PAPER = Path(os.environ.get("CDITM_PAPER_TEXT", "/nonexistent/cditm_paper.md"))
 
 # Read from the paper's Section IV by hand: (parameter, first, last, fixed values)
 EXPECTED = {
@@ -62,7 +65,8 @@ def test_section_v_settings():
     assert P.SECTION_V["sea"]["states"] == (4, 6)
 
 
-@pytest.mark.skipif(not PAPER.exists(), reason="the paper's text is not on this machine")
+@pytest.mark.skipif(not PAPER.exists(),
+                    reason="set CDITM_PAPER_TEXT to the paper's text to check the quotes")
 def test_claims_are_quoted_verbatim_from_the_paper():
     text = _norm(PAPER.read_text(encoding="utf-8"))
     for s in P.STUDIES:

@@ -91,7 +91,7 @@ def _pos(name: str, default: float, unit: str, section: str, meaning: str) -> Pa
 PARAMS: tuple[ParamSpec, ...] = (
     # geometry of crane and CDITM (Table 1, Fig. 2)
     _pos("L_PD", 1.20, "m", "geometry", "hoist cable length, jib tip D to payload P"),
-    _pos("L_O2D", 1.20, "m", "geometry", "O2 to hoist sheave D along the jib (model.md: = L_O2E)"),
+    _pos("L_O2D", 1.20, "m", "geometry", "O2 to hoist sheave D along the jib (= L_O2E)"),
     _pos("L_O2E", 1.20, "m", "geometry", "crane base O2 to knuckle jib I root E along the jib"),
     _pos("L_EF", 0.50, "m", "geometry", "length of anti-swing knuckle jib I (E to F)"),
     ParamSpec("L_O2H", 0.32, "m", "geometry", "crane base O2 to knuckle jib II/III root H", lo=0.0),
@@ -151,7 +151,7 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("theta1y_amp", 6.0, "deg", "ship", "ship roll amplitude (about y1)",
               lo=-45.0, hi=45.0),
     _pos("period", 6.0, "s", "ship", "period of the regular ship motion"),
-    # initial inertial swing (model.md section 6)
+    # initial inertial swing (docs/model.md section 6)
     ParamSpec("psi_i0", 0.0, "deg", "initial", "initial inertial in-plane swing",
               lo=-90.0, hi=90.0, lo_open=True, hi_open=True),
     ParamSpec("psi_o0", 0.0, "deg", "initial", "initial inertial out-of-plane swing",

@@ -6,7 +6,7 @@ times ``t``. The solver samples it once, vectorised, on its own time grid, so a 
 sinusoid, an irregular sea state or a recorded motion all plug in the same way.
 
 The paper's excitation is regular roll and pitch (Table 1: ``theta1y = 6 sin(pi t / 3)`` deg,
-i.e. amplitude 6 deg and period 6 s; model.md section 6).
+i.e. amplitude 6 deg and period 6 s; docs/model.md section 6).
 """
 
 from __future__ import annotations
@@ -94,7 +94,7 @@ class FixedBase:
 
 @dataclass(frozen=True)
 class RegularMotion:
-    """Regular pitch and roll, ``theta(t) = A sin(2 pi t / T + phase)`` (model.md section 6).
+    """Regular pitch and roll, ``theta(t) = A sin(2 pi t / T + phase)`` (docs/model.md section 6).
 
     Parameters
     ----------

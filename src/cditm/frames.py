@@ -3,10 +3,10 @@
 Rotation matrices are the paper's passive ones (eq. 2): ``p_rotated = R p`` gives the
 coordinates, in the rotated frame, of a vector known in the original one. The ship frame is
 ``R01 = Rx(theta1x) Ry(theta1y)`` (eq. 3); the crane frame slews about the deck,
-``R02 = Rz(theta2z) R01`` (model.md section 1, correcting eq. 4). Optional yaw ``theta1z`` of
+``R02 = Rz(theta2z) R01`` (docs/model.md section 1, correcting eq. 4). Optional yaw ``theta1z`` of
 the ship about the vertical extends R01 to ``Rx Ry Rz(theta1z)``; it is zero in the paper.
 
-The anchor points of the taglines in the crane frame are those of model.md section 2.
+The anchor points of the taglines in the crane frame are those of docs/model.md section 2.
 All functions are pure; angles in radians, lengths in metres.
 """
 
@@ -102,7 +102,7 @@ def ship_rotation_T(
 
 @dataclass(frozen=True)
 class CraneGeometry:
-    """Points of crane and CDITM in the crane frame x2y2z2 [m] (model.md section 2).
+    """Points of crane and CDITM in the crane frame x2y2z2 [m] (docs/model.md section 2).
 
     Attributes
     ----------

@@ -77,7 +77,7 @@ def base_motion(geometry: CraneGeometry, motion: ShipMotion) -> BaseMotion:
 
 
 def crane_rotation(geometry: CraneGeometry, motion: ShipMotion) -> np.ndarray:
-    """``R02 = Rz(theta2z) R01`` (model.md section 1), shape (n, 3, 3)."""
+    """``R02 = Rz(theta2z) R01`` (docs/model.md section 1), shape (n, 3, 3)."""
     r01 = ship_rotation_T(motion.angles, motion.rates, motion.accels)[0].swapaxes(-1, -2)
     return rot("z", geometry.slew) @ r01
 
@@ -111,7 +111,7 @@ def crane_frame_swing(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Crane-frame swing ``(psi_i, psi_o)`` [rad] of ``P - D`` given in the inertial frame.
 
-    The crane-frame components are ``R02 (P - D)`` (eq. 1, model.md section 3): what an
+    The crane-frame components are ``R02 (P - D)`` (eq. 1, docs/model.md section 3): what an
     encoder on the jib measures.
     """
     r2 = np.einsum("nij,nj->ni", crane_rotation(geometry, motion), r_inertial)

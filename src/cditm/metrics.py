@@ -1,4 +1,4 @@
-"""Swing and tension metrics over an evaluation window (model.md section 6).
+"""Swing and tension metrics over an evaluation window (docs/model.md section 6).
 
 Pure functions of sampled signals: maximum, minimum, variation range (max - min, the paper's
 Fig. 10 definition) and RMS; the reduction with vs without CDITM is ``1 - with / without``.
@@ -31,7 +31,10 @@ def extremes(x: np.ndarray) -> dict[str, float]:
 
 
 def reduction(with_cditm: float, without: float) -> float:
-    """Fractional reduction ``1 - with / without`` (model.md section 6); NaN if ``without`` is 0."""
+    """Fractional reduction ``1 - with / without`` (docs/model.md section 6).
+
+    NaN if ``without`` is 0.
+    """
     return 1.0 - with_cditm / without if without != 0.0 else float("nan")
 
 

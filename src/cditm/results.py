@@ -174,6 +174,8 @@ class SimulationResult:
         What the law reports (winch laws: band adherence, winch duty, slack events).
     tension_law : TensionLaw
         The law object.
+    precomputed : RunMetrics or None
+        Metrics gathered while the run streamed to a file (:mod:`cditm.stream`).
     """
 
     t: np.ndarray
@@ -194,6 +196,7 @@ class SimulationResult:
     state_labels: tuple[str, ...] = ()
     law_report: dict[str, Any] = field(default_factory=dict, repr=False)
     tension_law: Any = field(default=None, repr=False)
+    precomputed: RunMetrics | None = field(default=None, repr=False)
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "t":
@@ -264,7 +267,9 @@ class SimulationResult:
         return lines
 
     def metrics(self) -> RunMetrics:
-        """Typed metrics over the evaluation window."""
+        """Typed metrics over the evaluation window (kept by the sink of a streamed run)."""
+        if self.precomputed is not None:
+            return self.precomputed
         mask = metrics.window_mask(self.t, *self.window)
         swing = {name: SwingMetrics(**metrics.signal_metrics(self.data[name][mask]))
                  for name in SWING}

@@ -6,6 +6,7 @@ import dataclasses
 import math
 import numbers
 import time
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -41,7 +42,7 @@ from cditm.statics import Statics, solve_statics
 METHODS = ("rk4", *SCIPY_METHODS)
 DEFAULT_PSI_O_LIMIT_DEG = 85.0
 DEFAULT_PSI_I_LIMIT_DEG = 85.0
-MEMORY_BUDGET = 4 * 2**30  # bytes of output series a run may hold in memory
+MEMORY_BUDGET = 2 * 2**30  # bytes of output series a run may hold in memory (then stream)
 
 
 def with_mechanism(config: Config, mechanism: Mechanism | str | None) -> Config:
@@ -187,6 +188,50 @@ def simulate(
         ``status`` 0 if ``t_end`` was reached; otherwise ``message`` says when and why it
         stopped and the result holds the motion up to then.
     """
+    run = prepare(config, law, t_end, excitation=excitation, mechanism=mechanism,
+                  sample_dt=sample_dt, method=method, window_start=window_start,
+                  psi_o_limit_deg=psi_o_limit_deg, psi_i_limit_deg=psi_i_limit_deg)
+    needed = series_bytes(run)
+    if needed > MEMORY_BUDGET:
+        raise ConfigError(
+            f"t_end={run.problem.t_end:g} s at sample_dt={run.problem.sample_dt:g} s gives "
+            f"{run.problem.n_samples:.3g} output samples ({needed / 2**30:.3g} GiB); allowed: "
+            f"at most {MEMORY_BUDGET / 2**30:g} GiB in memory (raise sample_dt, shorten t_end, "
+            f"or stream to a file: cditm simulate --out FILE.nc, or "
+            f"cditm.stream.simulate_to_netcdf)")
+    started = time.perf_counter()
+    if method == "rk4":
+        traj = solve_rk4(run.problem, dt)
+    else:
+        traj = solve_scipy(run.problem, method=method, rtol=rtol, atol=atol)
+    solver = dict(traj.solver, wall_time_s=time.perf_counter() - started)
+    return assemble_result(run, traj, solver)
+
+
+def series_bytes(run: PreparedRun) -> int:
+    """Bytes of the output array a run holds in memory (states and every output row)."""
+    return run.problem.n_rows * 8 * (run.problem.n_samples + 1)
+
+
+@dataclass(frozen=True)
+class PreparedRun:
+    """Everything a run needs before its solver starts (:func:`prepare`)."""
+
+    config: Config
+    law: TensionLaw
+    excitation: Excitation
+    statics: Statics | None
+    geometry: MechanismGeometry
+    problem: Problem
+    window: tuple[float, float]
+
+
+def prepare(config: Config | None, law: str | TensionLaw, t_end: float, *,
+            excitation: Excitation | None = None, mechanism: Mechanism | str | None = None,
+            sample_dt: float = 0.01, method: str = "rk4", window_start: float | None = None,
+            psi_o_limit_deg: float = DEFAULT_PSI_O_LIMIT_DEG,
+            psi_i_limit_deg: float = DEFAULT_PSI_I_LIMIT_DEG) -> PreparedRun:
+    """Check the inputs and build the problem (arguments as :func:`simulate`)."""
     config = with_mechanism(config or Config(), mechanism)
     law = make_law(law, config)
     excitation = excitation or RegularMotion.from_config(config)
@@ -195,27 +240,12 @@ def simulate(
     problem, statics, geo = build_problem(config, law, excitation, t_end, sample_dt,
                                           psi_o_limit_deg, psi_i_limit_deg)
     t_end = problem.t_end
-    needed = problem.n_rows * 8 * (problem.n_samples + 1)
-    if needed > MEMORY_BUDGET:
-        raise ConfigError(
-            f"t_end={t_end:g} s at sample_dt={problem.sample_dt:g} s gives {problem.n_samples:.3g}"
-            f" output samples ({needed / 2**30:.3g} GiB); allowed: at most "
-            f"{MEMORY_BUDGET / 2**30:g} GiB in memory (raise sample_dt, shorten t_end, or "
-            f"stream to a file with cditm.stream.simulate_to_netcdf / cditm simulate --out "
-            f"FILE.nc)")
     if window_start is None:
         window_start = min(excitation.period or 0.0, t_end)
     window_start = check_nonnegative("window_start", window_start, "s")
     if window_start > t_end:
         raise ConfigError(f"window_start={window_start!r} s must be in [0, t_end={t_end:g}] s")
-    started = time.perf_counter()
-    if method == "rk4":
-        traj = solve_rk4(problem, dt)
-    else:
-        traj = solve_scipy(problem, method=method, rtol=rtol, atol=atol)
-    solver = dict(traj.solver, wall_time_s=time.perf_counter() - started)
-    return assemble_result(config, law, excitation, statics, geo, problem, traj, solver,
-                           (window_start, t_end))
+    return PreparedRun(config, law, excitation, statics, geo, problem, (window_start, t_end))
 
 
 def output_layout(law: TensionLaw, geo: MechanismGeometry, n_state: int
@@ -237,38 +267,33 @@ def output_layout(law: TensionLaw, geo: MechanismGeometry, n_state: int
     return rows, units
 
 
-def assemble_result(
-    config: Config,
-    law: TensionLaw,
-    excitation: Excitation,
-    statics: Statics | None,
-    geo: MechanismGeometry,
-    problem: Problem,
-    traj: Trajectory,
-    solver: dict[str, Any],
-    window: tuple[float, float],
-) -> SimulationResult:
-    """Views of the trajectory's rows as named output variables (no copies)."""
-    out = traj.out
+def assemble_result(run: PreparedRun, traj: Trajectory, solver: dict[str, Any],
+                    report: bool = True) -> SimulationResult:
+    """The result of a run: views of the trajectory's rows as named variables (no copies).
+
+    ``report=False`` skips the law's report (a result made for its attributes only).
+    """
+    problem, law, geo = run.problem, run.law, run.geometry
     n_state = problem.y0.size
-    units = problem.output_units
-    data = {name: out[row] for name, row in problem.output_rows.items()
-            if name not in OPTIONAL or np.any(out[row])}
     n = geo.n_lines
-    demand = out[n_state + N_CORE + 2 * n:n_state + N_CORE + 3 * n]
+    out = traj.out
+    rows = {name: out[row] for name, row in problem.output_rows.items()}
+    data = {name: v for name, v in rows.items() if name not in OPTIONAL or np.any(v)}
     labels = ("psi_i", "psi_o", "dpsi_i", "dpsi_o",
               *(name for name, _ in law.state_names(geo.names)))
-    window = (window[0], min(window[1], float(traj.t[-1])))
+    window = (run.window[0], min(run.window[1], float(traj.t[-1])))
     result = SimulationResult(
-        t=traj.t, data=data, units=units, config=config, law=law.describe(),
-        excitation=excitation.describe(), statics=statics, status=traj.status,
-        message=traj.message, solver=solver, window=window, y=out[:n_state], demand=demand,
+        t=traj.t, data=data, units=problem.output_units, config=run.config,
+        law=law.describe(), excitation=run.excitation.describe(), statics=run.statics,
+        status=traj.status, message=traj.message, solver=solver, window=window,
+        y=out[:n_state], demand=out[n_state + N_CORE + 2 * n:n_state + N_CORE + 3 * n],
         tagline_names=geo.names, length_names=geo.length_names, state_labels=labels,
         tension_law=law,
     )
-    report = law.report(result)
     if report:
-        object.__setattr__(result, "law_report", report)
+        law_report = law.report(result)
+        if law_report:
+            object.__setattr__(result, "law_report", law_report)
     return result
 
 

@@ -3,7 +3,7 @@
 For a set of scenarios (regular roll amplitudes, regular pitch amplitudes at one period, and
 irregular WMO sea states of one seed, optionally Froude-scaled to the rig) and an allowed
 crane-frame swing, find the smallest pre-tension ``F1s`` and threshold ``delta1``
-(``F2s, F3s, delta2, delta3`` from the statics, model.md section 5) such that, in every
+(``F2s, F3s, delta2, delta3`` from the statics, docs/model.md section 5) such that, in every
 scenario, under a winch law:
 
 * no tagline goes slack, and

@@ -145,8 +145,9 @@ def _format_summary(s: dict[str, Any], t_end: float) -> str:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
+    from cditm.netcdf3 import copy_file
     from cditm.output import check_output_path, write_dataset
-    from cditm.simulate import simulate
+    from cditm.stream import simulate_for_outputs
 
     config = load_config(args)
     run: RunSettings = load_run_settings(args.config).updated(
@@ -160,16 +161,19 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         check_figure_path(args.plot)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = simulate(
-            config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
+        result, streamed = simulate_for_outputs(
+            outs, config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
             method=run.method, window_start=run.window_start,
             excitation=excitation_from_args(args),
         )
     for w in dict.fromkeys(str(c.message) for c in caught):
         print(f"cditm: warning: {w}", file=sys.stderr)
-    if outs:
-        ds = result.to_xarray()
-        for path in outs:
+    ds = result.to_xarray() if outs and streamed is None else None
+    for path in outs:
+        if streamed is not None:
+            if path != streamed:
+                copy_file(streamed, path)
+        else:
             write_dataset(ds, path)
     if args.plot:
         from cditm.plotting import plot_swing

@@ -6,7 +6,7 @@ the response to the wave ``eta(t) = a cos(omega t + eps)`` at the ship origin O1
 ``x(t) = a |H| cos(omega t + eps + arg H)`` (phase lead positive). Inside, ``H`` is in SI:
 m/m for surge, sway, heave and rad/m for roll, pitch, yaw.
 
-Axes are cditm's ship axes (model.md section 1): the long axis is y1, so **surge** is along y,
+Axes are cditm's ship axes (docs/model.md section 1): the long axis is y1, so **surge** is along y,
 **sway** along x, **heave** along z; **roll** is theta1y (about y1), **pitch** theta1x (about
 x1), **yaw** theta1z. Convert a vessel's RAOs from its own convention (often x forward) before
 writing the file. Heading: direction the waves travel relative to the bow, 0 deg following

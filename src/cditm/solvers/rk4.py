@@ -57,8 +57,28 @@ def check_dt(dt: Any, sample_dt: float) -> tuple[float, int]:
     return sample_dt / stride, stride
 
 
-def solve_rk4(problem: Problem, dt: float | None = None) -> Trajectory:
-    """Integrate ``problem`` with fixed step ``dt`` [s] (default: :func:`default_dt`)."""
+class MemorySink:
+    """Samples written straight into one array holding the whole run (the default)."""
+
+    def __init__(self, n_rows: int, n_samples: int) -> None:
+        self.out = np.empty((n_rows, n_samples))
+
+    def block(self, j0: int, n: int) -> tuple[np.ndarray, int]:
+        """Where the kernel writes samples ``j0 .. j0 + n - 1``: the array and its first index."""
+        return self.out, 0
+
+    def commit(self, j0: int, count: int) -> None:
+        """Samples ``j0 .. j0 + count - 1`` are final (nothing to do in memory)."""
+
+
+def solve_rk4(problem: Problem, dt: float | None = None, sink: Any = None) -> Trajectory:
+    """Integrate ``problem`` with fixed step ``dt`` [s] (default: :func:`default_dt`).
+
+    ``sink`` receives the samples (default: :class:`MemorySink`; a streaming sink writes each
+    chunk to disk, :mod:`cditm.stream`). The trajectory's ``out`` is the memory sink's array;
+    with another sink ``out`` is ``None``, ``t`` empty and ``solver["samples"]`` says how many
+    samples were kept.
+    """
     sample_dt = problem.sample_dt
     dt, stride = check_dt(default_dt(problem) if dt is None else dt, sample_dt)
     n_out = problem.n_samples
@@ -66,7 +86,8 @@ def solve_rk4(problem: Problem, dt: float | None = None) -> Trajectory:
     if total > MAX_STEPS:
         raise ConfigError(f"t_end={problem.t_end:g} s at dt={dt:g} s is {total:.3g} RK4 steps; "
                           f"allowed: at most {MAX_STEPS:.0e} (shorten t_end or raise dt)")
-    out = np.empty((problem.n_rows, n_out + 1))
+    memory = sink is None
+    sink = MemorySink(problem.n_rows, n_out + 1) if memory else sink
     y = problem.y0.astype(float).copy()
     dy_last = np.empty_like(y)
     kernel = problem.law.kernel
@@ -74,17 +95,26 @@ def solve_rk4(problem: Problem, dt: float | None = None) -> Trajectory:
     buffer = np.empty((2 * min(CHUNK_STEPS, total) + 1, base_width(problem.lines.shape[0])))
     while k < total:
         m = min(CHUNK_STEPS, total - k)
+        final = k + m == total
+        j0 = -(-k // stride)  # first sample of this chunk
+        block, j_base = sink.block(j0, m // stride + 2)
         base = problem.base_rows(2 * k, 0.5 * dt, 2 * m + 1, buffer)
-        status, done = kernel(y, base, dt, k, m, stride, k + m == total, 0, problem.model,
-                              problem.lines, problem.lp, out, dy_last)
+        status, done = kernel(y, base, dt, k, m, stride, final, j_base, problem.model,
+                              problem.lines, problem.lp, block, dy_last)
+        end = (k + m + (stride if final else 0) - 1) // stride + 1  # past the last sample
         k += done
+        if status != STATUS_OK:
+            end = max(1, (k - 1) // stride + 1)
+        sink.commit(j0, max(0, end - j0))
         if status != STATUS_OK:
             break
     # a run that fails at once keeps its first sample (written, whatever it holds)
     n_keep = n_out + 1 if status == STATUS_OK else max(1, (k - 1) // stride + 1)
     limits = (problem.model[M_PSI_O_LIMIT], problem.model[M_PSI_I_LIMIT])
+    out = sink.out[:, :n_keep] if memory else None
+    # another sink keeps the times itself (no array growing with the run here)
+    t = np.arange(n_keep) * sample_dt if memory else np.zeros(0)
     return Trajectory(
-        t=np.arange(n_keep) * sample_dt, out=out[:, :n_keep] if n_keep <= n_out else out,
-        status=int(status), message=stop_message(status, k * dt, y, limits),
-        solver={"method": "rk4", "dt": dt, "steps": int(k)},
+        t=t, out=out, status=int(status), message=stop_message(status, k * dt, y, limits),
+        solver={"method": "rk4", "dt": dt, "steps": int(k), "samples": int(n_keep)},
     )

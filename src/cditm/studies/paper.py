@@ -8,7 +8,7 @@ the paper's claim quoted in its words, the figure number and the checks the verd
 of. :data:`SECTION_V` holds the Section V claims. Tests compare both with the paper's text.
 
 Values not stated by the paper follow Table 1 (``cditm.Config()``); ``F2s, F3s, delta2,
-delta3`` come from the statics (model.md section 5): 10.94 N and 3.01 N / 6.56 N where the
+delta3`` come from the statics (docs/model.md section 5): 10.94 N and 3.01 N / 6.56 N where the
 paper prints 10.92 N and 3 N / 6.57 N.
 """
 
@@ -170,7 +170,7 @@ STUDIES: tuple[Study, ...] = (
                "(the figure's caption)",
           reason="under pitch, steeper knuckle jibs II/III (larger beta2) point taglines II/III "
                  "more along the jib and restrain the out-of-plane swing more in this geometry "
-                 "(anchors reconstructed, model.md section 2)"),
+                 "(anchors reconstructed, docs/model.md section 2)"),
     Study("fig14", "Fig. 14", "IV-D", "Knuckle jib II length L_MN, roll", "L_MN",
           _grid(0.25, 2.5, 0.125), (0.25, 2.5), {"delta1": 24.0, **ROLL6},
           "The maximum value and variation range of the in-plane swing tend to increase when  "
@@ -192,7 +192,7 @@ STUDIES: tuple[Study, ...] = (
           note="theta1x = 6 sin(pi t/3), theta1y = 0; delta1 = 24 N as for beta2",
           reason="longer knuckle jibs II/III put their anchors farther out along the jib "
                  "and lateral directions, so taglines II/III restrain the out-of-plane swing "
-                 "more the longer they are (anchors reconstructed, model.md section 2)"),
+                 "more the longer they are (anchors reconstructed, docs/model.md section 2)"),
 )
 
 SECTION_V: dict[str, dict[str, Any]] = {
