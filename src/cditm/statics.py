@@ -178,23 +178,28 @@ def _derive_pretensions(geo: MechanismGeometry, a_all: np.ndarray) -> tuple[np.n
             "the pre-tensions left out cannot be derived: no tagline with a given F_s pulls "
             "sideways, so the horizontal balance only gives zero (give every F_s)")
     x = _min_norm_nonnegative(a, b)
-    names = [_fs_name(geo, k) for k in unknown]
     if x is None or np.any(x <= 0.0):
-        if geo.kind == "cditm" and x is not None:
-            k = int(unknown[int(np.argmin(x))])
-            raise StaticsError(
-                f"infeasible pre-tension: static equilibrium with F1s={f[0]:g} N gives "
-                f"F{k + 1}s={x[int(np.argmin(x))]:.4g} N <= 0 (tagline {geo.names[k]} would have "
-                f"to push to balance tagline I's horizontal pull; change beta1, L_EF, beta2, "
-                f"L_MN or theta2y)")
-        labels = [f"F_s of tagline {geo.names[k]}" for k in unknown]
-        bad = ", ".join(labels) if x is None else ", ".join(
-            f"{labels[i]}={x[i]:.4g} N" for i in range(x.size) if x[i] <= 0.0)
-        raise StaticsError(
-            f"infeasible pre-tension: no positive {bad} balances the given taglines' horizontal "
-            f"pull with the hoist plumb (move the anchors or give every F_s)")
+        raise _infeasible(geo, unknown, x, f[0])
     f[unknown] = x
-    return f, names
+    return f, [_fs_name(geo, k) for k in unknown]
+
+
+def _infeasible(geo: MechanismGeometry, unknown: np.ndarray, x: np.ndarray | None,
+                f1: float) -> StaticsError:
+    """The error for pre-tensions the balance cannot make positive (``x``: its solution)."""
+    if geo.kind == "cditm" and x is not None:
+        i = int(np.argmin(x))
+        k = int(unknown[i])
+        return StaticsError(
+            f"infeasible pre-tension: static equilibrium with F1s={f1:g} N gives "
+            f"F{k + 1}s={x[i]:.4g} N <= 0 (tagline {geo.names[k]} would have to push to balance "
+            f"tagline I's horizontal pull; change beta1, L_EF, beta2, L_MN or theta2y)")
+    labels = [f"F_s of tagline {geo.names[k]}" for k in unknown]
+    bad = ", ".join(labels) if x is None else ", ".join(
+        f"{labels[i]}={x[i]:.4g} N" for i in range(x.size) if x[i] <= 0.0)
+    return StaticsError(
+        f"infeasible pre-tension: no positive {bad} balances the given taglines' horizontal "
+        f"pull with the hoist plumb (move the anchors or give every F_s)")
 
 
 def _fs_name(geo: MechanismGeometry, k: int) -> str:
