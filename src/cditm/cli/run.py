@@ -15,10 +15,10 @@ from cditm.cli.common import (
     num,
     print_json,
 )
+from cditm.cli.sea_options import add_sea_options, cmd_seastates, excitation_from_args
 from cditm.config import PARAMS
 from cditm.errors import CditmError
 from cditm.laws import law_names
-from cditm.sea.options import add_sea_options, cmd_seastates, excitation_from_args
 from cditm.settings import RunSettings, load_run_settings
 from cditm.statics import TAGLINES, solve_statics
 

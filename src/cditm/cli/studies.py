@@ -13,8 +13,8 @@ from cditm.cli.common import (
     load_config,
     print_json,
 )
+from cditm.cli.sea_options import add_sea_options, excitation_from_args
 from cditm.laws import law_names
-from cditm.sea.options import add_sea_options, excitation_from_args
 from cditm.settings import load_run_settings
 
 

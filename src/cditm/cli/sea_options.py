@@ -1,4 +1,4 @@
-"""Command-line options for sea states and recorded motion, kept apart from ``cli.py``."""
+"""Command-line options for sea states and recorded motion (the physics lives in cditm.sea)."""
 
 from __future__ import annotations
 
