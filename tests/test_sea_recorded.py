@@ -1,4 +1,4 @@
-"""Recorded motion: replay through smoothing splines, file checks, CLI."""
+"""Recorded motion: replay (Savitzky-Golay derivatives, Hermite interpolation), file checks, CLI."""
 
 from __future__ import annotations
 
