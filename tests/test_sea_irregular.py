@@ -21,7 +21,7 @@ def unit_heave_table(heading=90.0):
 
 
 def test_unit_rao_reproduces_the_wave_elevation():
-    m = IrregularMotion.from_sea(SeaSpec(seed=3, sea_state=4), unit_heave_table())
+    m = IrregularMotion.from_sea(SeaSpec(seed=3, sea_state=4, ramp=0.0), unit_heave_table())
     t = np.arange(0.0, 600.0, 0.01)
     heave = m.sample(t).position[:, 2]  # compiled phasor recurrence
     eta = m.wave_elevation(t)  # direct sum of cosines
@@ -89,20 +89,24 @@ def test_heading_dependence_of_the_parametric_vessel():
 def test_parametric_roll_rao_limits():
     v = ParametricVessel()
     w = np.array([1e-3])
-    # very long waves: the hull follows the wave slope k = w^2/g
-    assert abs(v.rao(w, 90.0)["roll"][0]) == pytest.approx(w[0] ** 2 / 9.80665, rel=1e-6)
+    # very long waves: the deck follows the effective wave slope r k (a quarter period ahead
+    # of the elevation: theta1y = -d eta / dx)
+    z = v.rao(w, 90.0)["roll"][0]
+    assert abs(z) == pytest.approx(v.roll_slope * w[0] ** 2 / 9.80665, rel=1e-6)
+    assert np.angle(z) == pytest.approx(math.pi / 2, abs=1e-3)
     wn = 2 * math.pi / v.roll_period
     at_resonance = v.rao(np.array([wn]), 90.0)["roll"][0]
     k = wn**2 / 9.80665
     from cditm.sea.vessel import effective_slope_factor
     f = effective_slope_factor(np.array([k * v.beam / 2]))[0]
-    assert abs(at_resonance) == pytest.approx(k * f / (2 * v.roll_damping), rel=1e-9)
-    assert np.angle(at_resonance) == pytest.approx(-math.pi / 2, abs=1e-9)
+    assert abs(at_resonance) == pytest.approx(v.roll_slope * k * f / (2 * v.roll_damping),
+                                              rel=1e-9)
+    assert np.angle(at_resonance) == pytest.approx(0.0, abs=1e-9)  # a quarter period behind
 
 
 def test_rao_table_written_and_read_back_gives_the_same_motion(tmp_path):
-    v = ParametricVessel()
-    w = np.linspace(0.05, 6.0, 600)
+    v = ParametricVessel(roll_quadratic=0.0)  # linear: a table holds one damping
+    w = np.linspace(0.05, 3.0, 2000)  # fine: the 3 % damped roll peak is 0.04 rad/s wide
     path = tmp_path / "rao.csv"
     write_rao_csv(v, path, omega=w, headings=(0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0))
     table = read_rao_csv(path)

@@ -38,6 +38,7 @@ from cditm.errors import CditmError, ConfigError, SimulationError
 from cditm.excitation import Excitation
 from cditm.laws import law_names
 from cditm.results import SWING, TENSIONS, VARIABLES
+from cditm.sea.sweep import SWEEPABLE as SEA_UNITS
 from cditm.simulate import simulate
 
 BACKENDS = ("threads", "processes", "dask")
@@ -369,7 +370,7 @@ def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[st
     label_names = list(dict.fromkeys(k for c in items for k in c.labels))
     for name in label_names:
         values = [c.labels.get(name) for c in items]
-        unit = SPECS[name].unit if name in SPECS else ""
+        unit = SPECS[name].unit if name in SPECS else SEA_UNITS.get(name, "")
         coords[name] = ("case", np.array(values), {"units": unit})
     if keep_series and any(o.series for o in done):
         t_full = max((o.t for o in done if o.t is not None), key=len)

@@ -332,7 +332,7 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"malformed TOML in {path}: {exc}") from None
 
 
-def load_toml(path: str | Path, run_sections: tuple[str, ...] = ("run",)) -> Config:
+def load_toml(path: str | Path, run_sections: tuple[str, ...] = ("run", "sea")) -> Config:
     """Build a :class:`Config` from a TOML file.
 
     The file holds parameters either at top level or in the sections ``[geometry]``,

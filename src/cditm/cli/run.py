@@ -19,6 +19,7 @@ from cditm.cli.sea_options import add_sea_options, cmd_seastates, excitation_fro
 from cditm.config import PARAMS
 from cditm.errors import CditmError
 from cditm.laws import law_names
+from cditm.sea.settings import default_window_start
 from cditm.settings import RunSettings, load_run_settings
 from cditm.statics import TAGLINES, solve_statics
 
@@ -158,12 +159,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from cditm.plotting import check_figure_path
 
         check_figure_path(args.plot)
+    excitation = excitation_from_args(args)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result = simulate(
             config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
-            method=run.method, window_start=run.window_start,
-            excitation=excitation_from_args(args),
+            method=run.method, excitation=excitation,
+            window_start=default_window_start(excitation, run.window_start, run.t_end),
         )
     for w in dict.fromkeys(str(c.message) for c in caught):
         print(f"cditm: warning: {w}", file=sys.stderr)

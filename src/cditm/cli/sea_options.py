@@ -1,4 +1,8 @@
-"""Command-line options for sea states and recorded motion (the physics lives in cditm.sea)."""
+"""Command-line options for sea states and recorded motion (the physics lives in cditm.sea).
+
+The options mirror the TOML ``[sea]`` section (:mod:`cditm.sea.settings`); given options
+override the file's values.
+"""
 
 from __future__ import annotations
 
@@ -6,14 +10,26 @@ import argparse
 import json
 from typing import Any
 
-from cditm.errors import ConfigError
 from cditm.sea.states import REPRESENTATIVE_SOURCE, SEA_STATES, WMO_SOURCE
 
+OPTION_NAMES = ("sea_state", "seed", "hs", "tp", "spectrum", "gamma", "heading", "froude_scale",
+                "rao", "components", "ramp", "motion")
 
-def add_sea_options(p: argparse.ArgumentParser) -> None:
-    """Add the irregular-sea and recorded-motion options to ``cditm simulate``."""
-    g = p.add_argument_group("irregular sea / recorded motion (default: regular motion)")
-    g.add_argument("--sea-state", type=int, metavar="N", help="WMO sea-state code 0-9")
+
+def add_sea_options(p: argparse.ArgumentParser, repeat_sea_state: bool = False) -> None:
+    """Add the irregular-sea and recorded-motion options (``[sea]`` in the TOML file).
+
+    ``repeat_sea_state``: ``--sea-state`` may be given several times (``cditm size``: one
+    scenario each), stored as the list ``sea_states``.
+    """
+    g = p.add_argument_group("irregular sea / recorded motion (default: regular motion; "
+                             "also the TOML [sea] section)")
+    if repeat_sea_state:
+        g.add_argument("--sea-state", dest="sea_states", type=int, action="append",
+                       default=[], metavar="N",
+                       help="add an irregular WMO sea-state scenario 0-9 (repeatable)")
+    else:
+        g.add_argument("--sea-state", type=int, metavar="N", help="WMO sea-state code 0-9")
     g.add_argument("--seed", type=int, metavar="S", help="seed of the random phases")
     g.add_argument("--hs", type=float, metavar="M", help="significant wave height [m]")
     g.add_argument("--tp", type=float, metavar="S", help="peak period [s]")
@@ -23,43 +39,28 @@ def add_sea_options(p: argparse.ArgumentParser) -> None:
                    help="wave heading to the bow [deg]: 0 following, 90 beam (default), 180 head")
     g.add_argument("--froude-scale", type=float, metavar="LAMBDA",
                    help="full-scale/model length ratio: a full-scale sea drives the lab rig")
-    g.add_argument("--rao", metavar="FILE.csv", help="vessel RAO table (default: parametric)")
-    g.add_argument("--components", type=int, metavar="N", help="harmonic components (200)")
+    g.add_argument("--rao", metavar="FILE",
+                   help="vessel RAOs: CSV table or Capytaine NetCDF .nc (default: parametric)")
+    g.add_argument("--components", type=int, metavar="N", help="harmonic components (1500)")
+    g.add_argument("--ramp", type=float, metavar="S",
+                   help="start-up ramp [s] (default two peak periods; 0: none)")
     g.add_argument("--motion", metavar="FILE.csv", help="replay a recorded ship motion")
 
 
+def sea_settings_from_args(args: argparse.Namespace) -> Any:
+    """The TOML ``[sea]`` section of ``--config`` with the given options applied."""
+    from cditm.sea.settings import load_sea_settings, settings_from_options
+
+    base = load_sea_settings(getattr(args, "config", None))
+    given = {n: getattr(args, n, None) for n in OPTION_NAMES}
+    return base.updated(**settings_from_options(given))
+
+
 def excitation_from_args(args: argparse.Namespace) -> Any | None:
-    """The excitation the options ask for, or None for the configuration's regular motion."""
-    sea = [n for n in ("sea_state", "seed", "hs", "tp", "spectrum", "gamma", "heading",
-                       "froude_scale", "rao", "components") if getattr(args, n) is not None]
-    if args.motion is not None:
-        if sea:
-            raise ConfigError(f"--motion replays a record; it cannot be combined with "
-                              f"--{sea[0].replace('_', '-')}")
-        from cditm.sea.recorded import RecordedMotion
+    """The excitation the options and ``[sea]`` ask for, or None for the regular motion."""
+    from cditm.sea.settings import build_excitation
 
-        return RecordedMotion.from_csv(args.motion)
-    if not sea:
-        return None
-    if args.sea_state is None and (args.hs is None or args.tp is None):
-        given = next(n for n in sea if n not in ("sea_state",))
-        raise ConfigError(f"--{given.replace('_', '-')} needs an irregular sea: give "
-                          f"--sea-state N (or --hs M with --tp S) and --seed S")
-    if args.seed is None:
-        raise ConfigError("an irregular sea needs --seed S (an integer >= 0) to be reproducible")
-    from cditm.sea.irregular import IrregularMotion, SeaSpec
-    from cditm.sea.vessel import read_rao_csv
-
-    kwargs = {"seed": args.seed, "hs": args.hs, "tp": args.tp, "sea_state": args.sea_state,
-              "gamma": args.gamma, "heading": args.heading}
-    if args.spectrum is not None:
-        kwargs["spectrum"] = args.spectrum
-    if args.froude_scale is not None:
-        kwargs["froude_scale"] = args.froude_scale
-    if args.components is not None:
-        kwargs["n_components"] = args.components
-    vessel = read_rao_csv(args.rao) if args.rao else None
-    return IrregularMotion.from_sea(SeaSpec(**kwargs), vessel)
+    return build_excitation(sea_settings_from_args(args))
 
 
 def cmd_seastates(args: argparse.Namespace) -> int:

@@ -13,7 +13,7 @@ from cditm.cli.common import (
     load_config,
     print_json,
 )
-from cditm.cli.sea_options import add_sea_options, excitation_from_args
+from cditm.cli.sea_options import add_sea_options, excitation_from_args, sea_settings_from_args
 from cditm.laws import law_names
 from cditm.settings import load_run_settings
 
@@ -22,7 +22,8 @@ def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
     p = sub.add_parser("sweep", help="sweep parameters: per-case metrics (CSV, NetCDF), figures")
     p.add_argument("specs", nargs="*", metavar="NAME=VALUES",
-                   help="v1,v2,... or start:stop:step (inclusive); several give a grid")
+                   help="v1,v2,... or start:stop:step (inclusive); several give a grid; "
+                        "also the sea's seed, hs, tp, heading")
     p.add_argument("--config", metavar="FILE.toml", help="TOML file of parameters")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                    help="fix a parameter (repeatable)")
@@ -80,9 +81,12 @@ def _laws_list(text: str) -> list[str]:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from cditm.config import parse_assignment
     from cditm.errors import ConfigError
+    from cditm.sea.settings import build_excitation, default_window_start
+    from cditm.sea.sweep import split_specs
     from cditm.studies.sweep import parse_sweep, prepare_out_dir, run_sweep, write_sweep
 
-    values = parse_sweep(args.specs)
+    specs, sea_values = split_specs(args.specs)
+    values = parse_sweep(specs) if specs or not sea_values else {}
     fixed = {parse_assignment(text)[0] for text in args.overrides}
     both = sorted(fixed & set(values))
     if both:
@@ -93,11 +97,18 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     laws = _laws_list(args.laws) if args.laws else None
     if laws and args.law:
         raise ConfigError("give either --law or --laws, not both")
+    sea = sea_settings_from_args(args)
+    twice = [n for n in sea_values if getattr(args, n, None) is not None]
+    if twice:
+        raise ConfigError(f"{twice[0]} is both swept and given with --{twice[0]}; give one")
+    excitation = None if sea_values else build_excitation(sea)
     out_dir = prepare_out_dir(args.out_dir)
     ds = run_sweep(values, config, laws=laws, law=run.law, t_end=run.t_end,
                    workers=args.workers, client=args.scheduler, progress=args.progress,
-                   window_start=run.window_start, sample_dt=run.sample_dt, dt=run.dt,
-                   method=run.method, excitation=excitation_from_args(args))
+                   window_start=default_window_start(excitation, run.window_start, run.t_end),
+                   sample_dt=run.sample_dt, dt=run.dt, method=run.method,
+                   excitation=excitation, sea_values=sea_values, sea=sea)
+    values = {**values, **sea_values}
     header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
                                       plot=not args.no_plot)
     status = ds["status"].values
@@ -160,8 +171,12 @@ def cmd_compare(args: argparse.Namespace) -> int:
             from cditm.plotting import check_figure_path
 
             check_figure_path(getattr(args, opt), f"--{opt.replace('_', '-')}")
-    comp, rows = compare(config, laws, excitation=excitation_from_args(args), t_end=run.t_end,
-                         window_start=run.window_start)
+    from cditm.sea.settings import default_window_start
+
+    excitation = excitation_from_args(args)
+    comp, rows = compare(config, laws, excitation=excitation, t_end=run.t_end,
+                         window_start=default_window_start(excitation, run.window_start,
+                                                           run.t_end))
     if args.plot:
         from cditm.plotting_studies import plot_comparison
 

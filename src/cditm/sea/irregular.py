@@ -36,6 +36,11 @@ from cditm.sea.states import sea_state_parameters
 from cditm.sea.vessel import DOF_SLOT, DOFS, ParametricVessel, RAOTable, froude_time_factor
 
 ANCHOR = 256  # samples between exact re-evaluations of the phasors
+DEFAULT_COMPONENTS = 1500  # harmonic components (see the module docstring: autocorrelation)
+MAX_COMPONENTS = 20000
+RAMP_PERIODS = 2.0  # default ramp length in peak periods
+GRID_POINTS = 4000  # dense frequency grid of the bins and of the roll linearisation
+BAND_TAIL = 1e-4  # wave energy left out below and above the band
 SPECTRA = ("jonswap", "pm")
 SLOTS = ("theta1x", "theta1y", "theta1z", "sway", "surge", "heave")
 _SLOT_INDEX = {("angles", 0): 0, ("angles", 1): 1, ("angles", 2): 2,
@@ -127,7 +132,10 @@ class SeaSpec:
     froude_scale : float
         Full-scale / model length ratio lambda (1: full scale).
     n_components : int
-        Number of harmonic components (frequency bins).
+        Number of harmonic components (frequency bins), default :data:`DEFAULT_COMPONENTS`.
+    ramp : float, optional
+        Length of the start-up ramp [s] in the simulation's time (model scale); default
+        :data:`RAMP_PERIODS` peak periods; 0 turns it off.
     """
 
     seed: int
@@ -138,9 +146,12 @@ class SeaSpec:
     gamma: float | None = None
     heading: float | None = None
     froude_scale: float = 1.0
-    n_components: int = 200
+    n_components: int = 0  # 0: DEFAULT_COMPONENTS
+    ramp: float | None = None
 
     def __post_init__(self) -> None:
+        if self.n_components == 0 and not isinstance(self.n_components, bool):
+            object.__setattr__(self, "n_components", DEFAULT_COMPONENTS)
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ConfigError(f"seed={self.seed!r} must be an integer >= 0")
         if self.spectrum not in SPECTRA:
@@ -166,8 +177,20 @@ class SeaSpec:
             raise ConfigError(f"froude_scale={self.froude_scale!r} is out of range; allowed: "
                               f">= 1 (full-scale length / model length)")
         n = self.n_components
-        if isinstance(n, bool) or not isinstance(n, int) or not 8 <= n <= 5000:
-            raise ConfigError(f"n_components={n!r} must be an integer in [8, 5000]")
+        if isinstance(n, bool) or not isinstance(n, int) or not 8 <= n <= MAX_COMPONENTS:
+            raise ConfigError(f"n_components={n!r} must be an integer in [8, {MAX_COMPONENTS}]")
+        if self.ramp is not None and (isinstance(self.ramp, bool)
+                                      or not isinstance(self.ramp, (int, float))
+                                      or not (math.isfinite(self.ramp) and self.ramp >= 0)):
+            raise ConfigError(f"ramp={self.ramp!r} s is out of range; allowed: >= 0 s "
+                              f"(0: no ramp)")
+
+    @property
+    def ramp_used(self) -> float:
+        """Ramp length [s] at model scale (:data:`RAMP_PERIODS` peak periods by default)."""
+        if self.ramp is not None:
+            return float(self.ramp)
+        return RAMP_PERIODS * float(self.tp) / math.sqrt(self.froude_scale)
 
     @property
     def gamma_used(self) -> float:
@@ -183,13 +206,53 @@ class SeaSpec:
         return spectra.jonswap(omega, self.hs, self.tp, self.gamma_used)
 
 
+def smooth_ramp(t: np.ndarray, length: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """C2 start-up ramp and its first two time derivatives at ``t`` [s].
+
+    ``r(s) = s^3 (10 - 15 s + 6 s^2)`` for ``s = t / length`` in [0, 1], 1 after: the quintic
+    "smootherstep" whose first and second derivatives vanish at both ends, so a motion
+    multiplied by it starts from rest with zero rate and acceleration and joins the
+    stationary motion without a jump in acceleration. ``r' = 30 s^2 (1 - s)^2 / length``,
+    ``r'' = 60 s (1 - s) (1 - 2 s) / length^2``. ``length = 0``: ``r = 1``.
+    """
+    t = np.asarray(t, dtype=float)
+    if length <= 0:
+        return np.ones_like(t), np.zeros_like(t), np.zeros_like(t)
+    x = np.clip(t / length, 0.0, 1.0)
+    r = x**3 * (10.0 - 15.0 * x + 6.0 * x * x)
+    dr = 30.0 * x * x * (1.0 - x) ** 2 / length
+    ddr = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x) / length**2
+    return r, dr, ddr
+
+
+def frequency_grid(spec: SeaSpec) -> np.ndarray:
+    """Dense full-scale grid [rad/s] over the band holding all but :data:`BAND_TAIL` of the
+    wave energy at each end (:data:`GRID_POINTS` points)."""
+    w_lo, w_hi = spectra.energy_band(spec.hs, spec.tp, spec.gamma_used, tail=BAND_TAIL)
+    return np.linspace(w_lo, w_hi, GRID_POINTS)
+
+
+def equal_energy_bins(omega: np.ndarray, weight: np.ndarray, n: int) -> np.ndarray:
+    """Edges (``n + 1``) of ``n`` bins holding equal shares of ``weight`` on ``omega``."""
+    from scipy import integrate
+
+    cum = integrate.cumulative_trapezoid(weight, omega, initial=0.0)
+    cum /= cum[-1]
+    # strictly increasing for the inverse interpolation: a flat stretch gets a tiny slope
+    cum = np.maximum.accumulate(cum + 1e-12 * np.linspace(0.0, 1.0, cum.size))
+    cum /= cum[-1]
+    return np.interp(np.linspace(0.0, 1.0, n + 1), cum, omega)
+
+
 @dataclass(frozen=True)
 class IrregularMotion:
     """Excitation: ship motion of a vessel in an irregular sea (module docstring).
 
     Build with :meth:`from_sea`. Attributes hold model-scale components: ``omega`` [rad/s],
     ``phase`` [rad], wave amplitudes ``amplitude`` [m] and the complex coefficients
-    ``coef[s, k]`` of slot ``s`` of :data:`SLOTS` (rad, or m for translations).
+    ``coef[s, k]`` of slot ``s`` of :data:`SLOTS` (rad, or m for translations); ``ramp`` [s]
+    the start-up ramp at model scale; ``roll_damping`` the (equivalent) roll damping ratio
+    the parametric vessel was linearised to (None for a RAO table).
     """
 
     spec: SeaSpec
@@ -199,27 +262,47 @@ class IrregularMotion:
     phase: np.ndarray = field(repr=False)
     amplitude: np.ndarray = field(repr=False)
     coef: np.ndarray = field(repr=False)
+    ramp: float = 0.0
+    roll_damping: float | None = None
 
     @classmethod
     def from_sea(cls, spec: SeaSpec, vessel: ParametricVessel | RAOTable | None = None
                  ) -> IrregularMotion:
-        """Draw the components of ``spec`` for ``vessel`` (default :class:`ParametricVessel`)."""
+        """Draw the components of ``spec`` for ``vessel`` (default :class:`ParametricVessel`).
+
+        The parametric vessel's roll damping is first linearised for this sea state and
+        heading (:meth:`ParametricVessel.equivalent_roll_damping`); then the bins are laid
+        for equal energy of the wave and of each response (module docstring).
+        """
         vessel = vessel or ParametricVessel()
         heading = spec.heading
         if heading is None:
             heading = (vessel.default_heading() if isinstance(vessel, RAOTable) else None)
             heading = 90.0 if heading is None else heading
+        grid = frequency_grid(spec)
+        density = spec.density(grid)
+        zeta = None
+        kwargs: dict[str, Any] = {}
+        if hasattr(vessel, "equivalent_roll_damping"):
+            zeta = vessel.equivalent_roll_damping(grid, density, heading)
+            kwargs["roll_damping"] = zeta
+        weight = density / max(float(np.trapezoid(density, grid)), 1e-300)
+        for z in vessel.rao(grid, heading, **kwargs).values():
+            resp = np.abs(z) ** 2 * density
+            var = float(np.trapezoid(resp, grid))
+            if var > 0:
+                weight = weight + resp / var
         rng = np.random.default_rng(spec.seed)
         n = spec.n_components
-        w_lo, w_hi = spectra.energy_band(spec.hs, spec.tp, spec.gamma_used)
-        dw = (w_hi - w_lo) / n
-        w_full = w_lo + dw * (np.arange(n) + rng.uniform(0.0, 1.0, n))
+        edges = equal_energy_bins(grid, weight, n)
+        dw = np.diff(edges)
+        w_full = edges[:-1] + dw * rng.uniform(0.0, 1.0, n)
         phase = rng.uniform(0.0, 2.0 * math.pi, n)
         amp_full = np.sqrt(2.0 * spec.density(w_full) * dw)
-        raos = vessel.rao(w_full, heading)
+        raos = vessel.rao(w_full, heading, **kwargs)
         if isinstance(vessel, RAOTable):
             lo, hi = vessel.omega_range
-            s = spec.density(w_full)
+            s = spec.density(w_full) * dw
             outside = float(s[(w_full < lo) | (w_full > hi)].sum() / max(s.sum(), 1e-300))
             if outside > 0.01:
                 warnings.warn(
@@ -233,7 +316,8 @@ class IrregularMotion:
                 factor = 1.0 if DOF_SLOT[dof][0] == "angles" else 1.0 / scale
                 coef[_SLOT_INDEX[DOF_SLOT[dof]]] = amp_full * raos[dof] * factor
         omega = w_full * math.sqrt(scale)
-        return cls(spec, vessel, float(heading), omega, phase, amp_full / scale, coef)
+        return cls(spec, vessel, float(heading), omega, phase, amp_full / scale, coef,
+                   spec.ramp_used, zeta)
 
     @property
     def period(self) -> float:
@@ -241,16 +325,44 @@ class IrregularMotion:
         return self.spec.tp / math.sqrt(self.spec.froude_scale)
 
     @property
+    def settled(self) -> float:
+        """When the start is over [s]: the end of the ramp, and at least one peak period."""
+        return max(self.ramp, self.period)
+
+    @property
     def active_slots(self) -> tuple[int, ...]:
         return tuple(s for s in range(len(SLOTS)) if np.any(self.coef[s] != 0))
 
+    def autocorrelation(self, lags: np.ndarray, slot: int = 1) -> np.ndarray:
+        """Normalised autocorrelation of slot ``slot`` (default roll) at ``lags`` [s].
+
+        The ensemble value over the random phases for the drawn frequencies, ``R(tau) =
+        sum |c_k|^2 cos(w_k tau) / sum |c_k|^2``: what the finite set of components makes of
+        the record's memory (a true Gaussian sea's autocorrelation decays to zero; a sum of
+        ``N`` components keeps a floor of about ``1 / sqrt(2 N_eff)``).
+        """
+        p = np.abs(self.coef[slot]) ** 2
+        lags = np.asarray(lags, dtype=float)
+        out = np.empty(lags.size)
+        for i in range(0, lags.size, 4096):
+            block = lags[i:i + 4096]
+            out[i:i + 4096] = np.cos(np.multiply.outer(block, self.omega)) @ p
+        return out / p.sum()
+
     def wave_elevation(self, t: np.ndarray) -> np.ndarray:
-        """Wave elevation at the ship origin [m] (model scale), by a direct sum of cosines."""
+        """Wave elevation at the ship origin [m] (model scale), by a direct sum of cosines.
+
+        Without the ramp (the ramp applies to the ship motion)."""
         t = np.asarray(t, dtype=float)
         return np.cos(np.multiply.outer(t, self.omega) + self.phase) @ self.amplitude
 
     def sample(self, t: np.ndarray) -> ShipMotion:
-        """Ship motion at times ``t`` [s] (vectorised, compiled)."""
+        """Ship motion at times ``t`` [s] (vectorised, compiled), ramped up from rest.
+
+        During the ramp the stationary motion ``y`` is multiplied by :func:`smooth_ramp`
+        ``r``; rates and accelerations are the exact ones of the product, ``r y' + r' y`` and
+        ``r y'' + 2 r' y' + r'' y``.
+        """
         t = np.ascontiguousarray(t, dtype=float)
         motion = ShipMotion.zeros(t)
         slots = self.active_slots
@@ -266,6 +378,12 @@ class IrregularMotion:
             _sum_uniform(t[0], h, n, self.omega, self.phase, cr, ci, out)
         else:
             _sum_direct(t, self.omega, self.phase, cr, ci, out)
+        if self.ramp > 0 and t.min() < self.ramp:
+            r, dr, ddr = smooth_ramp(t, self.ramp)
+            y, dy, ddy = out[:, :, 0].copy(), out[:, :, 1].copy(), out[:, :, 2]
+            out[:, :, 0] = r[:, None] * y
+            out[:, :, 1] = r[:, None] * dy + dr[:, None] * y
+            out[:, :, 2] = r[:, None] * ddy + 2.0 * dr[:, None] * dy + ddr[:, None] * y
         for col, s in enumerate(slots):
             if s < 3:
                 motion.angles[:, s], motion.rates[:, s], motion.accels[:, s] = out[:, col].T
@@ -288,8 +406,10 @@ class IrregularMotion:
             "sea_state": -1 if sp.sea_state is None else sp.sea_state,
             "hs_m": sp.hs, "tp_s": sp.tp, "spectrum": sp.spectrum, "gamma": sp.gamma_used,
             "heading_deg": self.heading, "froude_scale": sp.froude_scale,
-            "n_components": sp.n_components,
+            "n_components": sp.n_components, "ramp_s": self.ramp,
             "omega_min_rad_s": float(self.omega.min()), "omega_max_rad_s": float(self.omega.max()),
         }
         out.update(self.vessel.describe())
+        if self.roll_damping is not None:
+            out["vessel_roll_damping_equivalent"] = self.roll_damping
         return out

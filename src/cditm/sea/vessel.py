@@ -25,6 +25,29 @@ between two rows does not produce a spurious dip of a real/imaginary interpolati
 between headings the same way; outside the table's frequency range it is zero, and the
 excitation warns when that drops wave energy that matters.
 
+Capytaine datasets (NetCDF, ``.nc``): the RAO of a Capytaine run (``cpt.assemble_dataset``
+then ``cpt.post_pro.rao``), with complex values split by
+``capytaine.io.xarray.separate_complex_values`` into a ``complex`` dimension (``re``, ``im``),
+dimensions ``omega`` [rad/s], ``wave_direction`` [rad] (or a scalar coordinate) and
+``radiating_dof`` named ``Surge, Sway, Heave, Roll, Pitch, Yaw`` (a multibody prefix
+``body__`` is allowed for one body). The variable read is ``RAO`` (or ``rao``), else the only
+variable on ``omega`` and ``radiating_dof`` without ``influenced_dof``. Mapping to cditm
+(:func:`read_rao_netcdf`):
+
+* axes: Capytaine's body frame has x forward, y to port, z up; cditm's ship frame has x1
+  athwartships (to starboard: x1 = y1 x z1), y1 forward along the long axis, z1 up. So
+  ``x_c = y1``, ``y_c = -x1``, ``z_c = z1``: surge = Surge, **sway = -Sway**, heave = Heave,
+  roll theta1y (about y1 = x_c) = Roll, **pitch theta1x (about x1 = -y_c) = -Pitch**,
+  yaw = Yaw;
+* wave direction: Capytaine's ``beta`` is the direction the waves travel, from x_c toward
+  y_c (0 following, pi/2 towards port); cditm's heading ``h`` has the waves travel along
+  ``(sin h, cos h)`` in (x1, y1). Hence ``h = -beta`` (mod 360 deg): beta = 0 -> 0 (following),
+  beta = pi -> 180 (head), beta = pi/2 -> 270 (beam, waves from starboard);
+* phase: Capytaine's complex amplitudes multiply ``exp(-i w t)`` (its convention), cditm's
+  RAO multiplies ``exp(+i w t)`` (a phase lead), so ``H_cditm = sign * conj(X_capytaine)``;
+  both are relative to the incident wave elevation at the origin, taken as O1. Rotational
+  RAOs are rad/m in both.
+
 Froude scaling with factor ``lambda`` (full-scale length / model length): lengths divide by
 ``lambda``, times and periods by ``sqrt(lambda)``, frequencies multiply by ``sqrt(lambda)``,
 angles are unchanged (ITTC Recommended Procedure 7.5-02-07-03.1 / Froude similarity).
@@ -39,7 +62,7 @@ from pathlib import Path
 import numpy as np
 
 from cditm.errors import ConfigError
-from cditm.tables import read_csv_table
+from cditm.tables import check_table_file, read_csv_table
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 ROTATIONS = frozenset(("roll", "pitch", "yaw"))
@@ -60,9 +83,10 @@ def froude_time_factor(scale: float) -> float:
 def effective_slope_factor(u: np.ndarray) -> np.ndarray:
     """Froude-Krylov moment of a box over its long-wave limit, ``3 (sin u - u cos u) / u^3``.
 
-    ``u = k l / 2`` for a waterplane of length ``l`` along the wave direction and wave number
-    ``k``; the factor is 1 for long waves and decays (with sign changes) for waves shorter than
-    the hull (integral of ``x sin(k x)`` over the waterplane).
+    ``u = k_x l / 2`` for a waterplane of length ``l`` along the moment arm and wave number
+    component ``k_x`` along it: ``integral x exp(-i k_x x) dx / integral x^2 dx`` over
+    ``[-l/2, l/2]`` is ``-i k_x`` times this factor (1 for long waves, decaying with sign
+    changes for waves shorter than the hull). Even in ``u``.
     """
     u = np.asarray(u, dtype=float)
     out = np.ones_like(u)
@@ -74,35 +98,99 @@ def effective_slope_factor(u: np.ndarray) -> np.ndarray:
     return out
 
 
+def mean_factor(v: np.ndarray) -> np.ndarray:
+    """Mean of ``exp(-i k_y y)`` over ``y`` in ``[-l/2, l/2]``: ``sin v / v``, ``v = k_y l / 2``.
+
+    The cancellation of a wave along a side of the waterplane that is not the moment arm.
+    """
+    return np.sinc(np.asarray(v, dtype=float) / math.pi)
+
+
+# IMO 2008 Intact Stability Code, Part B 2.3 (severe wind and rolling criterion): effective
+# wave slope coefficient r = 0.73 + 0.6 OG/d; with the centre of gravity OG = 1 m above the
+# waterline and the draught d = 6 m of the parametric vessel, r = 0.83.
+IMO_SLOPE_COEFFICIENT = 0.73 + 0.6 * 1.0 / 6.0
+
+
 @dataclass(frozen=True)
 class ParametricVessel:
-    """Built-in vessel: second-order roll and pitch driven by the effective wave slope.
+    """Built-in vessel: roll and pitch of a box-shaped waterplane in the effective wave slope.
 
-    ``H_roll(w, beta) = (k sin beta) f(k B |sin beta| / 2) / D(w; T_roll, zeta_roll)`` and
-    ``H_pitch(w, beta) = -(k cos beta) f(k L |cos beta| / 2) / D(w; T_pitch, zeta_pitch)``
-    [rad/m], with ``k = w^2 / g`` (deep water), ``f`` :func:`effective_slope_factor` and
-    ``D = 1 - (w/wn)^2 + 2 i zeta w / wn``: a hull that follows the wave slope in long waves and
-    responds as a damped oscillator near its natural period. Defaults describe a mid-sized
-    offshore construction vessel (L = 90 m, B = 20 m, roll period 10 s with 10 % of critical
-    damping (bilge keels included), pitch period 7 s with 30 %): typical values, not a
-    particular ship.
+    Roll ``theta1y`` (about y1) and pitch ``theta1x`` (about x1) of a hull that follows the
+    wave slope in long waves, averaged over the waterplane rectangle (length ``L`` along y1,
+    beam ``B`` along x1), and responds as a damped oscillator near its natural period. For a
+    wave of heading ``beta`` (0 following, 90 beam: travelling along +x1) and wave number
+    ``k = w^2 / g`` (deep water), ``k_x = k sin beta``, ``k_y = k cos beta``::
+
+        H_roll  =  i r k_x f(k_x B / 2) m(k_y L / 2) / D(w; T_roll, zeta_roll)     [rad/m]
+        H_pitch = -i   k_y f(k_y L / 2) m(k_x B / 2) exp(-k d) / D(w; T_pitch, zeta_pitch)
+
+    with ``f`` :func:`effective_slope_factor` (the first moment of the Froude-Krylov pressure
+    over the waterplane, along the moment arm, over its long-wave limit), ``m``
+    :func:`mean_factor` (the cancellation along the other side: along the length for roll,
+    across the beam for pitch), ``D = 1 - (w/wn)^2 + 2 i zeta w / wn``, ``r`` the effective
+    wave slope coefficient of roll (which holds the decay of the pressure with depth for
+    roll) and ``exp(-k d)`` the decay of the wave pressure to the bottom of a wall-sided hull
+    of draught ``d`` (the Smith effect; Faltinsen 1990 eq. 2.20), which carries the pitch
+    moment. The signs are those of a deck that stays tangent to the
+    surface ``eta = a cos(w t + eps - k_x x - k_y y)`` in long waves: ``theta1y = -d eta/dx``,
+    ``theta1x = +d eta/dy`` (ship frame, eq. 3: a positive theta1y lowers the +x1 side). Wave
+    averaging over the waterplane after Faltinsen (1990) ch. 3 (Froude-Krylov loads) and
+    Journee & Massie, Offshore Hydromechanics (2001) ch. 6.
+
+    Roll damping is linear plus quadratic, ``(I + A) phi'' + B1 phi' + B2 phi' |phi'| + C phi
+    = M`` (Himeno 1981, "Prediction of ship roll damping - state of the art", Univ. Michigan
+    NAME report 239; ITTC Recommended Procedure 7.5-02-07-04.5, Numerical estimation of roll
+    damping): ``roll_damping = B1 / (2 (I + A) wn)`` and ``roll_quadratic = B2 / (I + A)``
+    [1/rad]. In an irregular sea the quadratic part is replaced by its stochastic (Gaussian)
+    equivalent ``B_eq = B1 + sqrt(8/pi) sigma_rollrate B2`` (ITTC 7.5-02-07-04.5; Roberts &
+    Spanos, Random Vibration and Statistical Linearization, 1990), i.e.
+    ``zeta_eq = zeta_1 + sqrt(8/pi) sigma_rollrate roll_quadratic / (2 wn)``, iterated to
+    convergence with the roll-rate standard deviation of the sea state
+    (:meth:`equivalent_roll_damping`). In regular resonant roll of amplitude ``phi_a`` the
+    same coefficients give ``zeta_eq = zeta_1 + 4/(3 pi) roll_quadratic phi_a``.
+
+    Defaults: a 90 m x 20 m offshore construction vessel with bilge keels, draught 6 m,
+    roll period 10 s (GM about 2.7 m), pitch 7 s with 30 % damping; roll ``zeta_1 = 0.03``
+    (wave radiation and skin friction) and ``roll_quadratic = 0.95`` /rad (bilge keels and
+    eddies), so that ``zeta_eq`` = 0.10 at 10 deg and 0.17 at 20 deg of regular roll: Bertin's
+    extinction coefficient ``N = pi zeta_eq / phi_a`` = 0.018-0.031 /deg at 10 deg, the range
+    quoted for ships with bilge keels (Himeno 1981; ITTC 7.5-02-07-04.5); ``r`` =
+    :data:`IMO_SLOPE_COEFFICIENT`. Typical values, not a particular ship.
+
+    Check against a source: at sea state 6 (Hs 5 m, Tp 12.4 s) in beam seas the significant
+    roll amplitude (2 sigma) is 10.2 deg and its 3-hour most probable maximum 19 deg; the IMO
+    2008 IS Code weather criterion (Part A 2.3.4, ``phi_1 = 109 k X1 X2 sqrt(r s)``) gives
+    this hull (B/d = 3.33: X1 = 0.84; Cb >= 0.7: X2 = 1; bilge keels of 1.3 % of L B: k =
+    0.96; T = 10 s: s = 0.079) a roll amplitude of 22.5 deg in the severe beam sea of the
+    criterion, which a 3-hour maximum in the far milder sea state 6 must not exceed
+    (tests/test_sea_vessel.py).
 
     Attributes
     ----------
     roll_period, pitch_period : float
         Natural periods [s], full scale.
     roll_damping, pitch_damping : float
-        Damping ratios [-] (fraction of critical), in (0, 2].
+        Linear damping ratios [-] (fraction of critical), in (0, 2].
+    roll_quadratic : float
+        Quadratic roll damping over the roll inertia, ``B2 / (I44 + A44)`` [1/rad], >= 0.
+    roll_slope : float
+        Effective wave slope coefficient of roll ``r`` [-], in (0, 1.5].
     length, beam : float
-        Waterline length and beam [m], full scale.
+        Waterline length (along y1) and beam (along x1) [m], full scale.
+    draught : float
+        Draught [m], full scale (>= 0).
     """
 
     roll_period: float = 10.0
-    roll_damping: float = 0.10
+    roll_damping: float = 0.03
     pitch_period: float = 7.0
     pitch_damping: float = 0.30
     length: float = 90.0
     beam: float = 20.0
+    roll_quadratic: float = 0.95
+    roll_slope: float = IMO_SLOPE_COEFFICIENT
+    draught: float = 6.0
 
     def __post_init__(self) -> None:
         for name in ("roll_period", "pitch_period", "length", "beam"):
@@ -113,31 +201,95 @@ class ParametricVessel:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and 0 < v <= 2):
                 raise ConfigError(f"vessel {name}={v!r} must be in (0, 2]")
+        v = self.roll_quadratic
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 100):
+            raise ConfigError(f"vessel roll_quadratic={v!r} /rad must be in [0, 100]")
+        v = self.draught
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+            raise ConfigError(f"vessel draught={v!r} m must be finite and >= 0")
+        v = self.roll_slope
+        if not (isinstance(v, (int, float)) and 0 < v <= 1.5):
+            raise ConfigError(f"vessel roll_slope={v!r} must be in (0, 1.5]")
 
     @property
     def dofs(self) -> tuple[str, ...]:
         return ("roll", "pitch")
 
-    def rao(self, omega: np.ndarray, heading_deg: float) -> dict[str, np.ndarray]:
-        """Complex RAOs [rad/m] of roll and pitch at ``omega`` [rad/s], full scale."""
+    def rao(self, omega: np.ndarray, heading_deg: float,
+            roll_damping: float | None = None) -> dict[str, np.ndarray]:
+        """Complex RAOs [rad/m] of roll and pitch at ``omega`` [rad/s], full scale.
+
+        Parameters
+        ----------
+        omega : array_like
+            Wave angular frequency [rad/s], full scale.
+        heading_deg : float
+            Wave heading [deg] in the ship frame (0 following, 90 beam, 180 head).
+        roll_damping : float, optional
+            Roll damping ratio to use [-] (e.g. :meth:`equivalent_roll_damping`); default the
+            linear part ``roll_damping``.
+        """
         w = np.asarray(omega, dtype=float)
         b = math.radians(heading_deg)
+        sb, cb = math.sin(b), math.cos(b)
+        sb = 0.0 if abs(sb) < 1e-12 else sb  # exactly head or following seas
+        cb = 0.0 if abs(cb) < 1e-12 else cb  # exactly beam seas
         k = w**2 / G
-        out = {}
-        for dof, period, zeta, size, proj in (
-            ("roll", self.roll_period, self.roll_damping, self.beam, math.sin(b)),
-            ("pitch", self.pitch_period, self.pitch_damping, self.length, math.cos(b)),
-        ):
-            proj = 0.0 if abs(proj) < 1e-12 else proj  # exactly beam or head seas
-            r = w * period / (2.0 * math.pi)
-            d = 1.0 - r**2 + 2j * zeta * r
-            sign = 1.0 if dof == "roll" else -1.0
-            out[dof] = sign * k * proj * effective_slope_factor(k * size * abs(proj) / 2) / d
-        return out
+        kx, ky = k * sb, k * cb
+        zeta_roll = self.roll_damping if roll_damping is None else roll_damping
+        half_b, half_l = self.beam / 2.0, self.length / 2.0
+        roll = (1j * self.roll_slope * kx * effective_slope_factor(kx * half_b)
+                * mean_factor(ky * half_l) / _oscillator(w, self.roll_period, zeta_roll))
+        pitch = (-1j * ky * effective_slope_factor(ky * half_l) * mean_factor(kx * half_b)
+                 * np.exp(-k * self.draught)
+                 / _oscillator(w, self.pitch_period, self.pitch_damping))
+        return {"roll": roll, "pitch": pitch}
+
+    def equivalent_roll_damping(self, omega: np.ndarray, density: np.ndarray,
+                                heading_deg: float, tol: float = 1e-10) -> float:
+        """Stochastically linearised roll damping ratio for a wave spectrum (class docstring).
+
+        Fixed-point iteration of ``zeta = zeta_1 + sqrt(8/pi) sigma_rate(zeta) b2 / (2 wn)``,
+        with ``sigma_rate^2 = integral w^2 |H_roll(w; zeta)|^2 S(w) dw``; a contraction (the
+        roll-rate deviation falls as the damping grows), so it converges from ``zeta_1``.
+
+        Parameters
+        ----------
+        omega : ndarray
+            Increasing frequency grid [rad/s], full scale, covering the spectrum.
+        density : ndarray
+            Wave spectrum at ``omega`` [m^2 s/rad].
+        heading_deg : float
+            Wave heading [deg].
+        tol : float
+            Convergence tolerance on ``zeta``.
+        """
+        if self.roll_quadratic == 0:
+            return float(self.roll_damping)
+        w = np.asarray(omega, dtype=float)
+        s = np.asarray(density, dtype=float)
+        wn = 2.0 * math.pi / self.roll_period
+        gain = math.sqrt(8.0 / math.pi) * self.roll_quadratic / (2.0 * wn)
+        zeta = float(self.roll_damping)
+        for _ in range(500):
+            h = self.rao(w, heading_deg, roll_damping=zeta)["roll"]
+            sigma_rate = math.sqrt(max(float(np.trapezoid(w**2 * np.abs(h) ** 2 * s, w)), 0.0))
+            new = self.roll_damping + gain * sigma_rate
+            if abs(new - zeta) < tol:
+                return new
+            zeta = new
+        return zeta  # pragma: no cover - the contraction converges in a few dozen steps
 
     def describe(self) -> dict[str, float | str]:
         return {"vessel": "parametric", **{f"vessel_{k}": getattr(self, k) for k in (
-            "roll_period", "roll_damping", "pitch_period", "pitch_damping", "length", "beam")}}
+            "roll_period", "roll_damping", "roll_quadratic", "roll_slope", "pitch_period",
+            "pitch_damping", "length", "beam", "draught")}}
+
+
+def _oscillator(w: np.ndarray, period: float, zeta: float) -> np.ndarray:
+    """``D = 1 - (w/wn)^2 + 2 i zeta w/wn`` of a damped oscillator of natural ``period``."""
+    r = w * period / (2.0 * math.pi)
+    return 1.0 - r**2 + 2j * zeta * r
 
 
 @dataclass(frozen=True)
@@ -251,6 +403,122 @@ def read_rao_csv(path: str | Path) -> RAOTable:
             amp = np.radians(amp)
         phase = np.unwrap(np.radians([r[2] for r in items]))
         curves[key] = RAOCurve(w, amp, phase)
+    return RAOTable(curves, source=path.name)
+
+
+# Capytaine's degree-of-freedom names -> (cditm's, sign) (module docstring: axes)
+CAPYTAINE_DOFS = {"surge": ("surge", 1.0), "sway": ("sway", -1.0), "heave": ("heave", 1.0),
+                  "roll": ("roll", 1.0), "pitch": ("pitch", -1.0), "yaw": ("yaw", 1.0)}
+NETCDF_SUFFIXES = (".nc", ".nc4", ".netcdf")
+
+
+def read_rao(path: str | Path) -> RAOTable:
+    """A RAO table from a CSV file or (``.nc``) a Capytaine NetCDF dataset."""
+    if Path(path).suffix.lower() in NETCDF_SUFFIXES:
+        return read_rao_netcdf(path)
+    return read_rao_csv(path)
+
+
+def _netcdf_engine(path: Path) -> str | None:
+    """The xarray engine for ``path``: scipy for NetCDF-3, h5netcdf/netCDF4 for NetCDF-4."""
+    with open(path, "rb") as fh:
+        magic = fh.read(8)
+    if magic.startswith(b"CDF"):
+        return "scipy"
+    if magic.startswith(b"\x89HDF"):
+        import importlib.util
+
+        for module, engine in (("h5netcdf", "h5netcdf"), ("netCDF4", "netcdf4")):
+            if importlib.util.find_spec(module) is not None:
+                return engine
+        raise ConfigError(f"RAO file {path} is NetCDF-4 (HDF5): reading it needs h5netcdf "
+                          f"(pip install h5netcdf) or netCDF4")
+    raise ConfigError(f"RAO file {path} is not a NetCDF file (no CDF or HDF5 signature)")
+
+
+def read_rao_netcdf(path: str | Path) -> RAOTable:
+    """Read the RAOs of a Capytaine dataset (module docstring for layout and mapping).
+
+    Raises
+    ------
+    ConfigError
+        One line: not a regular file or too large, not NetCDF, no RAO variable, missing
+        dimension, unknown degree of freedom, non-finite value, repeated frequency.
+    """
+    path = Path(path)
+    check_table_file(path, "RAO")
+    engine = _netcdf_engine(path)
+    import xarray as xr
+
+    try:
+        ds = xr.open_dataset(path, engine=engine)
+    except (OSError, ValueError, TypeError) as exc:
+        raise ConfigError(f"cannot read RAO file {path}: {str(exc).splitlines()[0]}") from None
+    with ds:
+        name = next((n for n in ("RAO", "rao") if n in ds.data_vars), None)
+        if name is None:
+            cands = [n for n in ds.data_vars if {"omega", "radiating_dof"} <= set(ds[n].dims)
+                     and "influenced_dof" not in ds[n].dims]
+            if len(cands) != 1:
+                raise ConfigError(
+                    f"{path}: no RAO variable (expected 'RAO' on dimensions omega and "
+                    f"radiating_dof, as cpt.post_pro.rao gives; found "
+                    f"{', '.join(map(str, ds.data_vars)) or 'none'})")
+            name = cands[0]
+        da = ds[name].load()
+    for dim in ("omega", "radiating_dof"):
+        if dim not in da.dims:
+            raise ConfigError(f"{path}: variable {name} has no dimension {dim!r} "
+                              f"(dimensions: {', '.join(map(str, da.dims))})")
+    if "complex" in da.dims:
+        parts = [str(c) for c in da["complex"].values]
+        if sorted(parts) != ["im", "re"]:
+            raise ConfigError(f"{path}: dimension 'complex' of {name} must hold 're' and 'im', "
+                              f"not {', '.join(parts)}")
+        z = da.sel(complex="re") + 1j * da.sel(complex="im")
+    elif np.iscomplexobj(da.values):
+        z = da
+    else:
+        raise ConfigError(f"{path}: {name} is real; expected complex values split into a "
+                          f"'complex' dimension (re, im) by separate_complex_values")
+    if "wave_direction" not in z.dims:
+        beta = float(z["wave_direction"].values) if "wave_direction" in z.coords else 0.0
+        z = z.expand_dims(wave_direction=[beta])
+    extra = [d for d in z.dims if d not in ("omega", "wave_direction", "radiating_dof")
+             and z.sizes[d] > 1]
+    if extra:
+        raise ConfigError(f"{path}: {name} also varies along {', '.join(map(str, extra))}; "
+                          f"select one value (e.g. one water depth or body) first")
+    z = z.squeeze([d for d in z.dims if d not in ("omega", "wave_direction",
+                                                   "radiating_dof")], drop=True)
+    z = z.transpose("omega", "wave_direction", "radiating_dof")
+    omega = np.asarray(z["omega"].values, dtype=float)
+    values = np.asarray(z.values)
+    if not (np.all(np.isfinite(omega)) and np.all(omega > 0)):
+        raise ConfigError(f"{path}: omega must be finite and > 0 rad/s")
+    if not np.all(np.isfinite(values)):
+        raise ConfigError(f"{path}: {name} has non-finite values")
+    order = np.argsort(omega)
+    omega, values = omega[order], values[order]
+    if np.any(np.diff(omega) == 0):
+        raise ConfigError(f"{path}: a frequency is repeated in omega")
+    names = [str(d) for d in z["radiating_dof"].values]
+    mapped = []
+    for raw in names:
+        key = raw.rsplit("__", 1)[-1].lower()
+        if key not in CAPYTAINE_DOFS:
+            raise ConfigError(f"{path}: radiating_dof {raw!r} is not one of Surge, Sway, Heave, "
+                              f"Roll, Pitch, Yaw (rigid-body modes of one body)")
+        mapped.append(CAPYTAINE_DOFS[key])
+    if len({m[0] for m in mapped}) != len(mapped):
+        raise ConfigError(f"{path}: a degree of freedom appears twice in radiating_dof "
+                          f"({', '.join(names)}): one body only")
+    curves = {}
+    for j, beta in enumerate(np.asarray(z["wave_direction"].values, dtype=float)):
+        heading = round((-math.degrees(beta)) % 360.0, 9) % 360.0
+        for k, (dof, sign) in enumerate(mapped):
+            h = sign * np.conj(values[:, j, k])
+            curves[(heading, dof)] = RAOCurve(omega, np.abs(h), np.unwrap(np.angle(h)))
     return RAOTable(curves, source=path.name)
 
 

@@ -91,18 +91,26 @@ def run_sweep(values: dict[str, list[float]], base: Config | None = None,
               t_end: float = 30.0, excitation: Excitation | None = None,
               workers: int | None = None, client: Any = None,
               progress: bool | None = None, window_start: float | None = None,
+              sea_values: dict[str, Sequence[float]] | None = None, sea: Any = None,
               **solver: Any) -> Any:
     """Run the grid of ``values`` (times ``laws``) and return the per-case metrics.
 
-    ``solver`` passes ``sample_dt``, ``dt`` and ``method`` on to every run.
+    ``solver`` passes ``sample_dt``, ``dt`` and ``method`` on to every run. ``sea_values``
+    (``seed``, ``hs``, ``tp``, ``heading``) sweep the irregular sea ``sea``
+    (:func:`cditm.sea.sweep.sea_cases`): each case gets its own excitation.
     """
     if window_start is not None and window_start > t_end:
         raise ConfigError(f"window_start={window_start:g} s is after t_end={t_end:g} s")
     cases = grid(base, laws=list(laws) if laws else None, **values)
+    if sea_values:
+        from cditm.sea.sweep import sea_cases
+
+        cases, settled = sea_cases(cases, sea_values, sea)
+        window_start = min(settled, t_end) if window_start is None else window_start
     ds = simulate_many(cases, law=law, t_end=t_end, excitation=excitation, workers=workers,
                        client=client, progress=progress, keep_series=False,
                        window_start=window_start, **solver)
-    ds.attrs["swept"] = ",".join(values)
+    ds.attrs["swept"] = ",".join([*values, *(sea_values or {})])
     ds.attrs["laws"] = ",".join(laws) if laws else law
     return ds
 
@@ -144,6 +152,12 @@ def sweep_lines(ds: Any, x_name: str) -> tuple[np.ndarray, list[tuple[str, dict[
     return xs, lines
 
 
+def _unit(name: str) -> str:
+    from cditm.sea.sweep import SWEEPABLE
+
+    return SPECS[name].unit if name in SPECS else SWEEPABLE.get(name, "")
+
+
 def prepare_out_dir(path: str | Path, option: str = "--out-dir") -> Path:
     """The output folder, created if missing (its parent must exist); one-line errors."""
     path = Path(path)
@@ -178,6 +192,6 @@ def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir
         for name in values:
             xs, lines = sweep_lines(ds, name)
             files.append(str(plot_sweep(xs, lines, out_dir / f"sweep_{name}.png",
-                                        f"{name} [{SPECS[name].unit}]",
+                                        f"{name} [{_unit(name)}]",
                                         title=f"cditm sweep of {name}")))
     return header, rows, files

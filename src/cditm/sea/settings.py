@@ -1,0 +1,278 @@
+"""Sea settings: the TOML ``[sea]`` section and the command-line sea options, merged.
+
+A :class:`SeaSettings` says which ship motion a command runs instead of the configuration's
+regular one: an irregular sea (``sea_state`` or ``hs`` with ``tp``, and a ``seed``) or a
+recorded motion (``motion``). Every field is optional; the TOML file's values come first and
+command-line options override them (:meth:`SeaSettings.updated`). Relative paths in the file
+(``rao``, ``motion``) are taken from the file's folder.
+
+``[sea]`` keys (units at the edge; the same names as the options ``--sea-state``, ``--hs``,
+...):
+
+=============  =======  =============================================================
+key            unit     meaning (allowed)
+=============  =======  =============================================================
+sea_state      -        WMO sea-state code (integer 0-9)
+hs             m        significant wave height (> 0, finite)
+tp             s        peak period (> 0, finite)
+gamma          -        JONSWAP peak enhancement ([1, 7]; default DNV-RP-C205 rule)
+spectrum       -        ``jonswap`` or ``pm``
+heading        deg      wave heading: 0 following, 90 beam, 180 head (finite)
+seed           -        seed of the random phases (integer >= 0)
+rao            -        RAO file: CSV table or Capytaine NetCDF (``.nc``)
+froude_scale   -        full-scale / model length ratio (>= 1)
+motion         -        recorded motion CSV (replaces the irregular sea)
+ramp           s        start-up ramp at model scale (>= 0; default 2 peak periods)
+components     -        number of harmonic components (integer 8-20000)
+=============  =======  =============================================================
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+from typing import Any
+
+from cditm.config import read_toml, unknown_name_message
+from cditm.errors import ConfigError
+
+SPECTRA = ("jonswap", "pm")
+# name -> (kind, unit, allowed text)
+FIELDS: dict[str, tuple[str, str, str]] = {
+    "sea_state": ("int", "", "an integer 0-9 (WMO code)"),
+    "hs": ("float", "m", "> 0 m"),
+    "tp": ("float", "s", "> 0 s"),
+    "gamma": ("float", "", "[1, 7] (DNV-RP-C205 3.5.5.5)"),
+    "spectrum": ("choice", "", "jonswap or pm"),
+    "heading": ("float", "deg", "a finite angle in deg (0 following, 90 beam, 180 head)"),
+    "seed": ("int", "", "an integer >= 0"),
+    "rao": ("path", "", "a RAO file (.csv or Capytaine .nc)"),
+    "froude_scale": ("float", "", ">= 1 (full-scale length / model length)"),
+    "motion": ("path", "", "a motion record CSV"),
+    "ramp": ("float", "s", ">= 0 s (0: no ramp)"),
+    "components": ("int", "", "an integer 8-20000"),
+}
+IRREGULAR = ("sea_state", "hs", "tp", "gamma", "spectrum", "heading", "seed", "rao",
+             "froude_scale", "ramp", "components")
+
+
+def _option(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
+def check_value(name: str, value: Any, label: str) -> Any:
+    """``value`` of sea setting ``name`` normalised (int, float, str); one-line error if bad.
+
+    ``label`` names it in the message, e.g. ``"[sea] hs"`` or ``"--hs"``.
+    """
+    kind, _, allowed = FIELDS[name]
+    where = f"{label}=" if label.startswith("[") else f"{label}: {name}="
+    bad = ConfigError(f"{where}{value!r} is out of range; allowed: {allowed}")
+    if value is None:
+        return None
+    if kind == "path":
+        if not isinstance(value, (str, Path)) or not str(value).strip():
+            raise bad
+        return str(value)
+    if kind == "choice":
+        if not isinstance(value, str) or value.lower() not in SPECTRA:
+            raise bad
+        return value.lower()
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise bad
+    if kind == "int":
+        if isinstance(value, float) and not value.is_integer():
+            raise bad
+        value = int(value)
+        lo, hi = {"sea_state": (0, 9), "seed": (0, None), "components": (8, 20000)}[name]
+        if value < lo or (hi is not None and value > hi):
+            raise bad
+        return value
+    value = float(value)
+    ok = math.isfinite(value) and {
+        "hs": value > 0, "tp": value > 0, "gamma": 1.0 <= value <= 7.0, "heading": True,
+        "froude_scale": value >= 1.0, "ramp": value >= 0.0}[name]
+    if not ok:
+        raise bad
+    return value
+
+
+@dataclass(frozen=True)
+class SeaSettings:
+    """Validated sea settings (module docstring); ``None``: not given.
+
+    Attributes
+    ----------
+    sea_state : int, optional
+        WMO code 0-9.
+    hs, tp : float, optional
+        Significant wave height [m] and peak period [s], full scale.
+    gamma : float, optional
+        JONSWAP peak enhancement [-].
+    spectrum : str, optional
+        ``jonswap`` or ``pm``.
+    heading : float, optional
+        Wave heading in the ship frame [deg].
+    seed : int, optional
+        Seed of the ``numpy.random.Generator``.
+    rao, motion : str, optional
+        File paths (already resolved against the TOML file's folder).
+    froude_scale : float, optional
+        Full-scale / model length ratio [-].
+    ramp : float, optional
+        Start-up ramp [s], model scale.
+    components : int, optional
+        Number of harmonic components.
+    """
+
+    sea_state: int | None = None
+    hs: float | None = None
+    tp: float | None = None
+    gamma: float | None = None
+    spectrum: str | None = None
+    heading: float | None = None
+    seed: int | None = None
+    rao: str | None = None
+    froude_scale: float | None = None
+    motion: str | None = None
+    ramp: float | None = None
+    components: int | None = None
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = check_value(f.name, getattr(self, f.name), f"[sea] {f.name}")
+            object.__setattr__(self, f.name, value)
+
+    def updated(self, **changes: Any) -> SeaSettings:
+        """A copy with the non-``None`` ``changes`` applied (command-line overrides)."""
+        return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    def given(self) -> list[str]:
+        """Names of the settings that are set."""
+        return [f.name for f in fields(self) if getattr(self, f.name) is not None]
+
+    @property
+    def active(self) -> bool:
+        """Whether any sea setting is given (else: the configuration's regular motion)."""
+        return bool(self.given())
+
+    def as_dict(self) -> dict[str, Any]:
+        return {name: getattr(self, name) for name in self.given()}
+
+
+def load_sea_settings(path: str | Path | None) -> SeaSettings:
+    """The ``[sea]`` section of a TOML file (empty settings when absent or ``path`` is None).
+
+    Relative ``rao`` and ``motion`` paths are resolved against the TOML file's folder.
+    """
+    if path is None:
+        return SeaSettings()
+    section = read_toml(path).get("sea", {})
+    if not isinstance(section, dict):
+        raise ConfigError(f"{path}: 'sea' must be a section ([sea])")
+    for name in section:
+        if name not in FIELDS:
+            raise ConfigError(f"{path}: [sea] " + unknown_name_message(name, FIELDS, "setting"))
+    values = dict(section)
+    base = Path(path).parent
+    for name in ("rao", "motion"):
+        value = values.get(name)
+        if isinstance(value, str) and value.strip() and not Path(value).is_absolute():
+            values[name] = str(base / value)
+    try:
+        return SeaSettings(**values)
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
+
+
+def settings_from_options(values: dict[str, Any]) -> dict[str, Any]:
+    """Command-line values ``{name: value or None}`` checked with ``--name`` in messages."""
+    return {name: check_value(name, v, _option(name)) for name, v in values.items()
+            if name in FIELDS}
+
+
+def build_excitation(settings: SeaSettings, what: str = "the options") -> Any | None:
+    """The excitation ``settings`` ask for, or None (the configuration's regular motion).
+
+    Raises
+    ------
+    ConfigError
+        A record combined with irregular-sea settings, an irregular sea without a sea state
+        (or ``hs`` and ``tp``) or without a seed; the file readers' one-line errors.
+    """
+    given = settings.given()
+    if not given:
+        return None
+    if settings.motion is not None:
+        other = [n for n in given if n != "motion"]
+        if other:
+            raise ConfigError(f"motion replays a record; it cannot be combined with "
+                              f"{_option(other[0])} ([sea] {other[0]})")
+        from cditm.sea.recorded import RecordedMotion
+
+        return RecordedMotion.from_csv(settings.motion)
+    spec = sea_spec(settings)
+    from cditm.sea.irregular import IrregularMotion
+
+    return IrregularMotion.from_sea(spec, read_vessel(settings.rao))
+
+
+def sea_spec(settings: SeaSettings) -> Any:
+    """The :class:`~cditm.sea.irregular.SeaSpec` of irregular ``settings`` (checks them)."""
+    given = settings.given()
+    if settings.sea_state is None and (settings.hs is None or settings.tp is None):
+        first = next((n for n in given if n != "sea_state"), "hs")
+        raise ConfigError(f"{_option(first)} needs an irregular sea: give --sea-state N (or "
+                          f"--hs M with --tp S) and --seed S, or set them in [sea]")
+    if settings.seed is None:
+        raise ConfigError("an irregular sea needs --seed S (an integer >= 0, or [sea] seed) to "
+                          "be reproducible")
+    from cditm.sea.irregular import SeaSpec
+
+    kwargs: dict[str, Any] = {"seed": settings.seed, "hs": settings.hs, "tp": settings.tp,
+                              "sea_state": settings.sea_state, "gamma": settings.gamma,
+                              "heading": settings.heading, "ramp": settings.ramp}
+    if settings.spectrum is not None:
+        kwargs["spectrum"] = settings.spectrum
+    if settings.froude_scale is not None:
+        kwargs["froude_scale"] = settings.froude_scale
+    if settings.components is not None:
+        kwargs["n_components"] = settings.components
+    return SeaSpec(**kwargs)
+
+
+_VESSELS: dict[tuple[str, float, int], Any] = {}
+
+
+def read_vessel(path: str | None) -> Any:
+    """The RAO table in ``path`` (cached by file and modification time), or None."""
+    if path is None:
+        return None
+    from cditm.sea.vessel import read_rao
+
+    try:
+        st = Path(path).stat()
+        key = (str(Path(path).resolve()), st.st_mtime, st.st_size)
+    except OSError:
+        return read_rao(path)  # raises the reader's one-line error
+    if key not in _VESSELS:
+        if len(_VESSELS) > 8:
+            _VESSELS.clear()
+        _VESSELS[key] = read_rao(path)
+    return _VESSELS[key]
+
+
+def default_window_start(excitation: Any, window_start: float | None,
+                         t_end: float) -> float | None:
+    """The evaluation window's start [s]: as given, else after an irregular sea's ramp.
+
+    An :class:`~cditm.sea.irregular.IrregularMotion` is evaluated from the end of its
+    start-up ramp (at least one peak period), or from ``t_end`` if the run is shorter; other
+    excitations keep the simulation's default (one period).
+    """
+    if window_start is not None:
+        return window_start
+    settled = getattr(excitation, "settled", None)
+    return None if settled is None else min(float(settled), float(t_end))
