@@ -24,8 +24,11 @@ the smallest swing any searched design reached, and the swing without CDITM for 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -38,21 +41,35 @@ from cditm.statics import TAGLINES
 
 @dataclass(frozen=True)
 class Scenario:
-    """One ship motion of the scenario set: regular amplitudes [deg] or a WMO sea state."""
+    """One ship motion of the scenario set: regular amplitudes [deg], a WMO sea state, an
+    irregular sea of the sea settings' Hs and Tp (``irregular``), or a recorded ``motion``."""
 
     pitch: float
     roll: float
     sea_state: int | None = None
+    irregular: bool = False
+    motion: str | None = None
+
+    @property
+    def is_sea(self) -> bool:
+        return self.sea_state is not None or self.irregular
 
     @property
     def label(self) -> str:
         if self.sea_state is not None:
             return f"sea state {self.sea_state}"
+        if self.irregular:
+            return "irregular sea"
+        if self.motion is not None:
+            return f"recorded motion {Path(self.motion).name}"
         return f"pitch {self.pitch:g}/roll {self.roll:g} deg"
 
     def as_dict(self) -> dict[str, Any]:
-        return {"label": self.label, "pitch": self.pitch, "roll": self.roll,
-                "sea_state": self.sea_state}
+        out: dict[str, Any] = {"label": self.label, "pitch": self.pitch, "roll": self.roll,
+                               "sea_state": self.sea_state}
+        if self.motion is not None:
+            out["motion"] = self.motion
+        return out
 
 
 @dataclass(frozen=True)
@@ -78,6 +95,7 @@ class SizingSpec:
     sea_states: tuple[int, ...] = ()
     seed: int = 1
     froude_scale: float = 1.0
+    sea: Any = None  # cditm.sea.settings.SeaSettings: hs, tp, heading, rao, motion, ramp, ...
 
     def __post_init__(self) -> None:
         def check(name: str, ok: bool, what: str) -> None:
@@ -102,24 +120,47 @@ class SizingSpec:
               f"N must be finite and >= delta-min={self.delta_min:g} N")
         check("coarse", self.coarse >= 2, "must be >= 2")
         check("bisect", 0 <= self.bisect <= 30, "must be in [0, 30]")
-        if self.roll_max == 0.0 and self.pitch_max == 0.0 and not self.sea_states:
-            raise ConfigError("size: no scenario (roll-max and pitch-max are both 0 and no "
-                              "--sea-state is given)")
-        if self.sea_states:  # fail now, not in the middle of the search
-            from cditm.sea.irregular import SeaSpec
+        from cditm.sea.settings import SeaSettings
+        from cditm.sea.states import sea_state
 
-            for s in self.sea_states:
-                SeaSpec(seed=self.seed, sea_state=s, froude_scale=self.froude_scale)
+        for code in self.sea_states:
+            sea_state(code)  # "sea state 12 is not a WMO sea-state code; allowed: 0-9"
+
+        sea = self.sea if self.sea is not None else SeaSettings()
+        if sea.sea_state is not None:  # the codes are the scenarios (sea_states)
+            sea = dataclasses.replace(sea, sea_state=None)
+        object.__setattr__(self, "sea", sea)
+        if self.roll_max == 0.0 and self.pitch_max == 0.0 and not self.sea_states \
+                and not self._extra_scenarios():
+            raise ConfigError("size: no scenario (roll-max and pitch-max are both 0 and no "
+                              "--sea-state, --hs/--tp or --motion is given)")
+        for scenario in self.scenarios():  # fail now, not in the middle of the search
+            if scenario.is_sea or scenario.motion is not None:
+                scenario_excitation(scenario, self.sea_settings())
         if not self.law.startswith("winch"):
             raise ConfigError(f"size: law {self.law!r} is not a winch law (winch, "
                               f"winch-deadband, winch-tracking)")
 
+    def sea_settings(self) -> Any:
+        """The sea settings with this spec's seed and Froude scale."""
+        return self.sea.updated(seed=self.seed, froude_scale=self.froude_scale)
+
+    def _extra_scenarios(self) -> list[Scenario]:
+        sea = self.sea
+        out = []
+        if not self.sea_states and sea.hs is not None and sea.tp is not None:
+            out.append(Scenario(0.0, 0.0, irregular=True))
+        if sea.motion is not None:
+            out.append(Scenario(0.0, 0.0, motion=sea.motion))
+        return out
+
     def scenarios(self) -> list[Scenario]:
-        """Regular roll, then regular pitch amplitudes [deg], then irregular sea states."""
+        """Regular roll, then regular pitch amplitudes [deg], then irregular sea states (or
+        the sea settings' Hs and Tp), then a recorded motion."""
         out = [Scenario(0.0, a) for a in _amplitudes(self.roll_max, self.roll_step)]
         out += [Scenario(a, 0.0) for a in _amplitudes(self.pitch_max, self.pitch_step)]
         out += [Scenario(0.0, 0.0, s) for s in self.sea_states]
-        return out
+        return out + self._extra_scenarios()
 
 
     def deltas(self) -> list[float]:
@@ -134,25 +175,64 @@ def _amplitudes(top: float, step: float) -> list[float]:
     return [min(top, step * (i + 1)) for i in range(n)]
 
 
+@lru_cache(maxsize=64)
+def scenario_excitation(scenario: Scenario, sea: Any) -> Any:
+    """The excitation of a sea-state or recorded scenario (built once for the search)."""
+    from cditm.sea.settings import build_excitation
+
+    if scenario.motion is not None:
+        return build_excitation(sea.__class__(motion=scenario.motion))
+    settings = dataclasses.replace(sea, sea_state=scenario.sea_state, motion=None)
+    return build_excitation(settings)
+
+
+def run_plan(scenario: Scenario, spec: SizingSpec, period: float) -> dict[str, Any]:
+    """How long ``scenario`` runs and why: ``t_end``, window start [s] and the explanation.
+
+    Regular motion and records: one settling period then ``periods`` evaluated ones.
+    Irregular seas: the start-up ramp (at least one peak period), then ``periods`` evaluated
+    peak periods.
+    """
+    n = spec.periods
+    if scenario.is_sea:
+        exc = scenario_excitation(scenario, spec.sea_settings())
+        tp, start = exc.period, exc.settled
+        t_end = _round(start + n * tp)
+        lead = f"ramp {exc.ramp:.4g} s" if exc.ramp >= tp else "1 settling Tp"
+        why = (f"{lead}, then {n:g} evaluated peak periods Tp = {tp:.4g} s: window "
+               f"{start:.4g}-{t_end:.4g} s")
+        return {"t_end_s": t_end, "window_start_s": start, "period_s": tp, "why": why}
+    if scenario.motion is not None:
+        exc = scenario_excitation(scenario, spec.sea_settings())
+        period = exc.period or exc.duration / (n + 1)
+    t_end = _t_end(period, n)
+    why = (f"1 settling period, then {n:g} evaluated periods of {period:.4g} s: window "
+           f"{period:.4g}-{t_end:.4g} s")
+    return {"t_end_s": t_end, "window_start_s": min(period, t_end), "period_s": period,
+            "why": why}
+
+
 def _run(config: Config, law: str, scenario: Scenario, spec: SizingSpec) -> Any:
-    """Simulate one scenario for ``periods`` evaluated periods after a settling one."""
+    """Simulate one scenario for ``periods`` evaluated periods after its start (run_plan)."""
     from cditm.simulate import simulate
 
-    if scenario.sea_state is None:
-        c = config.replace(theta1x_amp=scenario.pitch, theta1y_amp=scenario.roll)
-        excitation: Any = RegularMotion.from_config(c)
-    else:
-        from cditm.sea.irregular import IrregularMotion, SeaSpec
-
+    if scenario.is_sea or scenario.motion is not None:
         c = config
-        excitation = IrregularMotion.from_sea(SeaSpec(
-            seed=spec.seed, sea_state=scenario.sea_state, froude_scale=spec.froude_scale))
-    t_end = _t_end(excitation.period, spec.periods)
-    return simulate(c, law=law, t_end=t_end, excitation=excitation, sample_dt=0.01)
+        excitation: Any = scenario_excitation(scenario, spec.sea_settings())
+    else:
+        c = config.replace(theta1x_amp=scenario.pitch, theta1y_amp=scenario.roll)
+        excitation = RegularMotion.from_config(c)
+    plan = run_plan(scenario, spec, c.period)
+    return simulate(c, law=law, t_end=plan["t_end_s"], excitation=excitation, sample_dt=0.01,
+                    window_start=plan["window_start_s"])
+
+
+def _round(t: float) -> float:
+    return round(t / 0.01) * 0.01
 
 
 def _t_end(period: float, periods: float) -> float:
-    return round(period * (periods + 1.0) / 0.01) * 0.01
+    return _round(period * (periods + 1.0))
 
 
 def evaluate(config: Config, spec: SizingSpec, f1s: float, delta1: float) -> dict[str, Any]:
@@ -239,9 +319,13 @@ def size(config: Config, spec: SizingSpec) -> dict[str, Any]:
             best = found
     out: dict[str, Any] = {
         "law": spec.law, "period_s": spec.period or config.period,
-        "scenarios_deg": [s.as_dict() for s in spec.scenarios()],
-        "sea": {"seed": spec.seed, "froude_scale": spec.froude_scale} if spec.sea_states
-        else None,
+        "scenarios_deg": [{**s.as_dict(), "run": run_plan(s, spec, spec.period
+                                                           or config.period)}
+                          for s in spec.scenarios()],
+        "sea": {"seed": spec.seed, "froude_scale": spec.froude_scale}
+        if any(s.is_sea for s in spec.scenarios()) else None,
+        "sea_settings": spec.sea_settings().as_dict()
+        if any(s.is_sea for s in spec.scenarios()) else None,
         "limits_deg": {"psi_i": spec.psi_i_max, "psi_o": spec.psi_o_max},
         "search": {"F1s_N": [spec.f1s_min, spec.f1s_max], "delta1_N": spec.deltas(),
                    "coarse": spec.coarse, "bisect": spec.bisect, "designs_evaluated": n_runs},
@@ -294,6 +378,9 @@ def format_report(rep: dict[str, Any]) -> str:
     for row in rep["per_delta1"]:
         f = "-" if row["F1s_min"] is None else f"{row['F1s_min']:.4g}"
         lines.append(f"{row['delta1']:>10g}  {f:>17}  {row['note'] if f == '-' else ''}".rstrip())
+    lines.append("scenario runs (evaluation window after the start):")
+    for sc in rep["scenarios_deg"]:
+        lines.append(f"  {sc['label']}: {sc['run']['t_end_s']:.4g} s = {sc['run']['why']}")
     ref = ", ".join(f"{r['psi_i_max']:.2f}/{r['psi_o_max']:.2f}"
                     for r in rep["reference_without_cditm_deg"])
     lines.append(f"without CDITM, |psi_i|/|psi_o| max per scenario [deg]: {ref}")

@@ -7,6 +7,7 @@ import sys
 from typing import Any
 
 from cditm.cli.common import add_config_options, load_config, print_json
+from cditm.cli.sea_options import add_sea_options, sea_settings_from_args
 from cditm.laws import law_names
 
 
@@ -42,25 +43,26 @@ def register(sub: Any) -> None:
                    help="step of the delta1 grid [N] (default 4)")
     p.add_argument("--periods", type=float, default=3.0, metavar="N",
                    help="evaluated periods per run, after a first settling one (default 3)")
-    p.add_argument("--sea-state", dest="sea_states", type=int, action="append", default=[],
-                   metavar="CODE", help="add an irregular WMO sea-state scenario (repeatable)")
-    p.add_argument("--seed", type=int, default=1, metavar="INT",
-                   help="seed of the sea states' random phases (default 1)")
-    p.add_argument("--froude-scale", type=float, default=1.0, metavar="LAMBDA",
-                   help="full-scale/model length ratio for the sea states (default 1)")
+    add_sea_options(p, repeat_sea_state=True)  # seed default 1, Froude scale default 1
 
 
 def cmd_size(args: argparse.Namespace) -> int:
+    from cditm.sea.settings import check_value
     from cditm.sizing import SizingSpec, format_report, size
 
     config = load_config(args)
+    sea = sea_settings_from_args(args)
+    for code in args.sea_states:
+        check_value("sea_state", code, "--sea-state")
+    sea_states = tuple(args.sea_states) or (() if sea.sea_state is None else (sea.sea_state,))
     spec = SizingSpec(
         roll_max=args.roll_max, roll_step=args.roll_step, pitch_max=args.pitch_max,
         pitch_step=args.pitch_step, period=args.period, psi_i_max=args.psi_i_max,
         psi_o_max=args.psi_o_max, f1s_min=args.f1s_min, f1s_max=args.f1s_max,
         delta_min=args.delta_min, delta_max=args.delta_max, delta_step=args.delta_step,
-        periods=args.periods, law=args.law, sea_states=tuple(args.sea_states),
-        seed=args.seed, froude_scale=args.froude_scale,
+        periods=args.periods, law=args.law, sea_states=sea_states,
+        seed=1 if sea.seed is None else sea.seed,
+        froude_scale=1.0 if sea.froude_scale is None else sea.froude_scale, sea=sea,
     )
     rep = size(config, spec)
     if args.json:

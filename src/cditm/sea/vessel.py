@@ -428,8 +428,8 @@ def _netcdf_engine(path: Path) -> str | None:
     if magic.startswith(b"\x89HDF"):
         import importlib.util
 
-        for module, engine in (("h5netcdf", "h5netcdf"), ("netCDF4", "netcdf4")):
-            if importlib.util.find_spec(module) is not None:
+        for modules, engine in ((("h5netcdf", "h5py"), "h5netcdf"), (("netCDF4",), "netcdf4")):
+            if all(importlib.util.find_spec(m) is not None for m in modules):
                 return engine
         raise ConfigError(f"RAO file {path} is NetCDF-4 (HDF5): reading it needs h5netcdf "
                           f"(pip install h5netcdf) or netCDF4")
