@@ -17,7 +17,7 @@ from cditm.sea.vessel import ParametricVessel, write_rao_csv
 
 HERE = Path(__file__).parent
 HEADINGS = (0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0)
-OMEGA = np.round(np.arange(0.20, 2.0001, 0.02), 4)
+OMEGA = np.round(np.arange(0.10, 3.0001, 0.025), 4)
 VESSEL = ParametricVessel(roll_damping=0.11, roll_quadratic=0.0)
 
 

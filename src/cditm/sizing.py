@@ -130,6 +130,11 @@ class SizingSpec:
         if sea.sea_state is not None:  # the codes are the scenarios (sea_states)
             sea = dataclasses.replace(sea, sea_state=None)
         object.__setattr__(self, "sea", sea)
+        if set(sea.given()) - {"seed", "froude_scale", "motion"} and not any(
+                sc.is_sea for sc in self.scenarios()):
+            from cditm.sea.settings import sea_spec
+
+            sea_spec(sea)  # raises: e.g. "--heading needs an irregular sea: ..."
         if self.roll_max == 0.0 and self.pitch_max == 0.0 and not self.sea_states \
                 and not self._extra_scenarios():
             raise ConfigError("size: no scenario (roll-max and pitch-max are both 0 and no "
@@ -205,6 +210,12 @@ def run_plan(scenario: Scenario, spec: SizingSpec, period: float) -> dict[str, A
     if scenario.motion is not None:
         exc = scenario_excitation(scenario, spec.sea_settings())
         period = exc.period or exc.duration / (n + 1)
+        t_end = min(_t_end(period, n), _round(exc.duration - 0.005))
+        if t_end < _t_end(period, n):
+            why = (f"1 settling period of {period:.4g} s, then the rest of the "
+                   f"{exc.duration:.4g}-s record: window {period:.4g}-{t_end:.4g} s")
+            return {"t_end_s": t_end, "window_start_s": min(period, t_end),
+                    "period_s": period, "why": why}
     t_end = _t_end(period, n)
     why = (f"1 settling period, then {n:g} evaluated periods of {period:.4g} s: window "
            f"{period:.4g}-{t_end:.4g} s")

@@ -342,12 +342,16 @@ class IrregularMotion:
         ``N`` components keeps a floor of about ``1 / sqrt(2 N_eff)``).
         """
         p = np.abs(self.coef[slot]) ** 2
-        lags = np.asarray(lags, dtype=float)
-        out = np.empty(lags.size)
-        for i in range(0, lags.size, 4096):
-            block = lags[i:i + 4096]
-            out[i:i + 4096] = np.cos(np.multiply.outer(block, self.omega)) @ p
-        return out / p.sum()
+        lags = np.ascontiguousarray(lags, dtype=float)
+        n = lags.size
+        h = (lags[-1] - lags[0]) / (n - 1) if n > 1 else 0.0
+        out = np.empty((n, 1, 3))
+        zero = np.zeros((1, p.size))
+        if n > 1 and h > 0 and np.max(np.abs(lags - (lags[0] + h * np.arange(n)))) < 1e-9:
+            _sum_uniform(lags[0], h, n, self.omega, np.zeros(p.size), p[None, :], zero, out)
+        else:
+            _sum_direct(lags, self.omega, np.zeros(p.size), p[None, :], zero, out)
+        return out[:, 0, 0] / p.sum()
 
     def wave_elevation(self, t: np.ndarray) -> np.ndarray:
         """Wave elevation at the ship origin [m] (model scale), by a direct sum of cosines.
