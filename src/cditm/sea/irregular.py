@@ -3,20 +3,44 @@
 The wave elevation at the ship origin and the ship response are sums of harmonic components
 (the random-phase method, e.g. DNV-RP-C205 section 3.5.3 and Faltinsen 1990, ch. 2)::
 
-    eta(t) = sum_k a_k cos(w_k t + eps_k),         a_k = sqrt(2 S(w_k) dw)
+    eta(t) = sum_k a_k cos(w_k t + eps_k),         a_k = sqrt(2 S(w_k) dw_k)
     x_d(t) = sum_k a_k |H_d(w_k)| cos(w_k t + eps_k + arg H_d(w_k))
 
-with ``N`` equal bins of width ``dw`` over the band holding all but 0.1 % of the spectrum's
-energy at each end, the frequency ``w_k`` drawn uniformly inside bin ``k`` (so the record does
-not repeat after ``2 pi / dw``) and the phases ``eps_k`` uniform in ``[0, 2 pi)``, both from a
-``numpy.random.Generator`` seeded by the user. Rates and accelerations are the exact
-derivatives of the sum. With Froude scale ``lambda`` every frequency is multiplied by
-``sqrt(lambda)`` and every translation divided by ``lambda`` (angles unchanged).
+Frequency bins. ``N`` bins (:data:`DEFAULT_COMPONENTS`) over the band holding all but
+:data:`BAND_TAIL` of the wave energy at each end, laid so that each holds an equal share of
+``S / m0 + sum_d |H_d|^2 S / m0_d`` (the wave and every response, each normalised to its
+variance): the roll resonance, a few hundredths of a rad/s wide, gets its own components.
+Inside bin ``k`` the frequency ``w_k`` is drawn uniformly (so the record does not repeat and
+``E[S(w_k) dw_k]`` is the bin's energy) and the phase ``eps_k`` uniformly in ``[0, 2 pi)``,
+both from a ``numpy.random.Generator`` seeded by the user. A parametric vessel's quadratic
+roll damping is linearised for the sea state first
+(:meth:`~cditm.sea.vessel.ParametricVessel.equivalent_roll_damping`).
+
+Autocorrelation. A finite sum keeps a false memory: its ensemble autocorrelation
+``R(tau) = sum |c_k|^2 cos(w_k tau) / sum |c_k|^2`` (:meth:`IrregularMotion.autocorrelation`)
+does not decay to zero but to a floor of about ``1 / sqrt(2 N_eff)``, ``N_eff`` the components
+that carry the response, with peaks about 3.6 times that over 3 hours. With the former 200
+evenly spread components the roll record's peaks were 0.43-0.82 (its sample autocorrelation
+0.40-0.54 at lags up to 1.5 h); with 1500 equal-energy components they stay below 0.1 from
+5 min to 3 h (measured 0.04-0.08 at sea states 4 and 6, tests/test_sea_motion.py), below
+the sampling noise (about 0.1) of the autocorrelation estimated from one 3-h record.
+
+Start-up ramp. The motion is multiplied by the C2 ramp :func:`smooth_ramp` over
+:data:`RAMP_PERIODS` peak periods (``ramp`` in :class:`SeaSpec`; 0 turns it off), with the
+exact rates and accelerations of the product, so a run starts with the ship at rest.
+
+Rates and accelerations are the exact derivatives of the sum. With Froude scale ``lambda``
+every frequency is multiplied by ``sqrt(lambda)`` and every translation divided by ``lambda``
+(angles unchanged).
 
 Speed: :meth:`IrregularMotion.sample` evaluates the sum in compiled code with a phasor
 recurrence (one complex rotation per component and sample, re-anchored with exact cos/sin
-every :data:`ANCHOR` samples) on the solver's evenly spaced time grids, and by direct cos/sin
-on any other times.
+every :data:`ANCHOR` samples) on the solver's evenly spaced time grids. On a grid finer than
+the motion needs (``w_max h`` below :data:`COARSE_PHASE`) the sums and their derivatives up to
+the fourth are evaluated every ``m`` samples (``w_max m h <= COARSE_PHASE``) and value, rate
+and acceleration are quintic Hermite interpolants in between (error about
+``COARSE_PHASE^6 / 46080`` of the fastest component, 1e-11 of the motion). Other times: direct
+cos/sin. One hour at 10 ms takes about 1.0 s with 1500 components (0.4 s with 200 before).
 """
 
 from __future__ import annotations
@@ -36,6 +60,7 @@ from cditm.sea.states import sea_state_parameters
 from cditm.sea.vessel import DOF_SLOT, DOFS, ParametricVessel, RAOTable, froude_time_factor
 
 ANCHOR = 256  # samples between exact re-evaluations of the phasors
+COARSE_PHASE = 0.4  # w_max * node step of the exact sums on fine grids (quintic in between)
 DEFAULT_COMPONENTS = 1500  # harmonic components (see the module docstring: autocorrelation)
 MAX_COMPONENTS = 20000
 RAMP_PERIODS = 2.0  # default ramp length in peak periods
@@ -84,6 +109,91 @@ def _sum_uniform(t0, h, n, omega, phase, cr, ci, out):  # pragma: no cover - com
             tr = zr[k] * rr[k] - zi[k] * ri[k]
             zi[k] = zr[k] * ri[k] + zi[k] * rr[k]
             zr[k] = tr
+
+
+@njit(cache=True, fastmath=True, nogil=True)
+def _sum_uniform_d4(t0, h, n, omega, phase, cr, ci, out):  # pragma: no cover - compiled
+    """As :func:`_sum_uniform` with the derivatives 0-4: ``out[j, s, 0:5]``."""
+    n_slot, n_comp = cr.shape
+    zr = np.empty(n_comp)
+    zi = np.empty(n_comp)
+    rr = np.empty(n_comp)
+    ri = np.empty(n_comp)
+    w2 = np.empty(n_comp)
+    w3 = np.empty(n_comp)
+    w4 = np.empty(n_comp)
+    for k in range(n_comp):
+        rr[k] = math.cos(omega[k] * h)
+        ri[k] = math.sin(omega[k] * h)
+        w2[k] = omega[k] * omega[k]
+        w3[k] = w2[k] * omega[k]
+        w4[k] = w2[k] * w2[k]
+    for j in range(n):
+        if j % 64 == 0:
+            tj = t0 + j * h
+            for k in range(n_comp):
+                arg = omega[k] * tj + phase[k]
+                zr[k] = math.cos(arg)
+                zi[k] = math.sin(arg)
+        for s in range(n_slot):
+            x = 0.0
+            v = 0.0
+            a = 0.0
+            jk = 0.0
+            sn = 0.0
+            for k in range(n_comp):
+                p = cr[s, k] * zr[k] - ci[s, k] * zi[k]
+                q = cr[s, k] * zi[k] + ci[s, k] * zr[k]
+                x += p
+                v -= omega[k] * q
+                a -= w2[k] * p
+                jk += w3[k] * q
+                sn += w4[k] * p
+            out[j, s, 0] = x
+            out[j, s, 1] = v
+            out[j, s, 2] = a
+            out[j, s, 3] = jk
+            out[j, s, 4] = sn
+        for k in range(n_comp):
+            tr = zr[k] * rr[k] - zi[k] * ri[k]
+            zi[k] = zr[k] * ri[k] + zi[k] * rr[k]
+            zr[k] = tr
+
+
+@njit(cache=True, fastmath=True, nogil=True)
+def _quintic_fill(nodes, step, m, n, out):  # pragma: no cover - compiled
+    """``out[j, s, 0:3]`` at ``j`` = 0..n-1 (``m`` per node step) from ``nodes[k, s, 0:5]``.
+
+    Value, rate and acceleration are each the quintic Hermite interpolant of three
+    consecutive derivatives at the two nodes of their interval: with ``d = y1 - (y0 + y0' H
+    + y0'' H^2/2)``, ``e = y1' - (y0' + y0'' H)``, ``f = y1'' - y0''``: ``c3 = (20 d - 8 H e
+    + H^2 f)/(2 H^3)``, ``c4 = (-30 d + 14 H e - 2 H^2 f)/(2 H^4)``, ``c5 = (12 d - 6 H e +
+    H^2 f)/(2 H^5)`` (exact at the nodes, error ``(w H)^6 / 46080`` of a sinusoid).
+    """
+    n_c, n_slot, _ = nodes.shape
+    H = step
+    h = step / m
+    c = np.empty(6)
+    for k in range(n_c - 1):
+        j0 = k * m
+        j1 = n if k == n_c - 2 else min(n, j0 + m)
+        for sl in range(n_slot):
+            for o in range(3):
+                y0, v0, a0 = nodes[k, sl, o], nodes[k, sl, o + 1], nodes[k, sl, o + 2]
+                y1, v1, a1 = nodes[k + 1, sl, o], nodes[k + 1, sl, o + 1], nodes[k + 1, sl, o + 2]
+                d = y1 - (y0 + v0 * H + 0.5 * a0 * H * H)
+                e = v1 - (v0 + a0 * H)
+                f = a1 - a0
+                c[0] = y0
+                c[1] = v0
+                c[2] = 0.5 * a0
+                c[3] = (20.0 * d - 8.0 * H * e + H * H * f) / (2.0 * H**3)
+                c[4] = (-30.0 * d + 14.0 * H * e - 2.0 * H * H * f) / (2.0 * H**4)
+                c[5] = (12.0 * d - 6.0 * H * e + H * H * f) / (2.0 * H**5)
+                for j in range(j0, j1):
+                    x = (j - j0) * h
+                    out[j, sl, o] = c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * (
+                        c[4] + x * c[5]))))
 
 
 @njit(cache=True, fastmath=True, nogil=True)
@@ -378,7 +488,15 @@ class IrregularMotion:
         n = t.size
         h = (t[-1] - t[0]) / (n - 1) if n > 1 else 0.0
         uniform = n > 1 and h > 0 and np.max(np.abs(t - (t[0] + h * np.arange(n)))) < 1e-9
-        if uniform:
+        m = int(COARSE_PHASE / (float(self.omega.max()) * h)) if uniform else 0
+        if uniform and m >= 2 and n > 4 * m:
+            # band-limited: exact sums (and derivatives to the 4th) every m samples, quintic
+            # Hermite in between: error (w_max m h)^6 / 46080 of the fastest component
+            n_c = -(-(n - 1) // m) + 1
+            nodes = np.empty((n_c, len(slots), 5))
+            _sum_uniform_d4(t[0], m * h, n_c, self.omega, self.phase, cr, ci, nodes)
+            _quintic_fill(nodes, m * h, m, n, out)
+        elif uniform:
             _sum_uniform(t[0], h, n, self.omega, self.phase, cr, ci, out)
         else:
             _sum_direct(t, self.omega, self.phase, cr, ci, out)
