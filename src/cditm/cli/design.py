@@ -42,7 +42,8 @@ def register(sub: Any) -> None:
     p.add_argument("--delta-step", type=float, default=4.0, metavar="NEWTON",
                    help="step of the delta1 grid [N] (default 4)")
     p.add_argument("--periods", type=float, default=3.0, metavar="N",
-                   help="evaluated periods per run, after a first settling one (default 3)")
+                   help="evaluated periods per run, after a first settling one (irregular "
+                        "seas: after the start-up ramp, at least one peak period; default 3)")
     add_sea_options(p, repeat_sea_state=True)  # seed default 1, Froude scale default 1
 
 
