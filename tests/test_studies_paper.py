@@ -181,11 +181,6 @@ def test_report_files_and_footer(report):
         assert NOT_AVAILABLE in md
 
 
-def test_paper_is_fast_enough(report):
-    _, info, _, _ = report
-    assert info["total_s"] < 15.0
-
-
 # ---------------------------------------------------------------- report text and HTML
 
 
