@@ -15,14 +15,15 @@ from cditm.config import PARAMS, Config, load_toml
 from cditm.errors import CditmError, ConfigError, SimulationError, StaticsError
 from cditm.excitation import Excitation, FixedBase, RegularMotion, ShipMotion
 from cditm.laws import TensionLaw, law_names, make_law, register_law
+from cditm.linear import LinearModel, linearize
 from cditm.mechanism import Mechanism, Tagline, load_mechanism
 from cditm.results import SimulationResult
 from cditm.simulate import simulate
 from cditm.statics import Statics, solve_statics
 
 __all__ = [
-    "PARAMS", "CditmError", "Config", "ConfigError", "Excitation", "FixedBase", "Mechanism",
-    "RegularMotion", "ShipMotion", "SimulationError", "SimulationResult", "Statics",
-    "StaticsError", "Tagline", "TensionLaw", "__version__", "law_names", "load_mechanism",
-    "load_toml", "make_law", "register_law", "simulate", "solve_statics",
+    "PARAMS", "CditmError", "Config", "ConfigError", "Excitation", "FixedBase", "LinearModel",
+    "Mechanism", "RegularMotion", "ShipMotion", "SimulationError", "SimulationResult",
+    "Statics", "StaticsError", "Tagline", "TensionLaw", "__version__", "law_names", "linearize",
+    "load_mechanism", "load_toml", "make_law", "register_law", "simulate", "solve_statics",
 ]
