@@ -1,0 +1,245 @@
+"""Response amplitude operators of the swing and the tensions per degree of ship roll or pitch.
+
+For regular ship motion ``theta(t) = A sin(2 pi t / T)`` (the paper's excitation, model.md
+section 6) the steady response of output ``z`` is ``z(t) = z0 + A |RAO| sin(2 pi t / T +
+phase)``: the RAO is the linear model's transfer function ``H(w)``
+(:mod:`cditm.linear.linearize`), in deg/deg for the swing angles and N/deg for the tensions,
+``phase`` its argument (lead positive) [deg].
+
+Linear (``amplitude`` None): the infinitesimal-motion model. With an amplitude, the damping
+law's band is balanced at each period for that amplitude (:mod:`cditm.linear.describing`):
+with ``harmonics=1`` by the classical describing function (an "equivalent" damper gain per
+tagline, as frequency-domain mooring and riser analysis linearises drag), by default with 7
+odd harmonics (harmonic balance), because the stiff damper does not filter the clip's
+harmonics. The RAO then depends on the amplitude: ``amplitude`` is the steady-state amplitude
+``(max - min) / 2`` per degree, ``phase`` that of the first harmonic, ``first_harmonic`` its
+magnitude per degree (equal to the amplitude for the linear RAO).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from cditm.config import Config
+from cditm.errors import ConfigError
+from cditm.laws import TensionLaw
+from cditm.linear import describing
+from cditm.linear.linearize import INPUTS, LinearModel, linearize
+from cditm.mechanism import Mechanism
+
+DEG = math.pi / 180.0
+MAX_PERIODS = 100_000
+
+
+def parse_periods(text: str) -> np.ndarray:
+    """Periods [s] from ``"2,4,6,10"`` or ``"start:stop:step"`` (stop included when a step
+    lands on it); one-line error naming the value otherwise."""
+    text = str(text).strip()
+    try:
+        if ":" in text:
+            parts = [float(p) for p in text.split(":")]
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, step = parts
+            if not (math.isfinite(step) and step > 0 and stop >= start):
+                raise ConfigError(f"--periods {text!r}: give start:stop:step with step > 0 and "
+                                  f"stop >= start")
+            n = math.floor((stop - start) / step + 1e-9) + 1
+            if n > MAX_PERIODS:
+                raise ConfigError(f"--periods {text!r} gives {n} periods; allowed: at most "
+                                  f"{MAX_PERIODS}")
+            values = start + step * np.arange(n)
+        else:
+            values = np.array([float(p) for p in text.split(",")])
+    except ValueError:
+        raise ConfigError(f"--periods {text!r}: give periods in s as 2,4,6,10 or "
+                          f"start:stop:step (e.g. 2:20:0.5)") from None
+    return check_periods(values)
+
+
+def check_periods(periods: Any) -> np.ndarray:
+    """``periods`` as a float array if every one is finite and > 0 [s]."""
+    arr = np.atleast_1d(np.asarray(periods, dtype=float))
+    bad = arr[~(np.isfinite(arr) & (arr > 0))]
+    if arr.size == 0 or bad.size:
+        value = f"{bad[0]:g}" if bad.size else "(none)"
+        raise ConfigError(f"period={value} s is not allowed; allowed: finite periods > 0 s")
+    return arr
+
+
+def check_amplitude(amplitude: Any) -> float | None:
+    """Ship amplitude [deg] if finite and > 0 (None: the linear model)."""
+    if amplitude is None:
+        return None
+    if isinstance(amplitude, bool) or not isinstance(amplitude, numbers.Real) \
+            or not (math.isfinite(float(amplitude)) and 0 < float(amplitude) <= 45.0):
+        raise ConfigError(f"amplitude={amplitude!r} deg is not allowed; allowed: (0, 45] deg "
+                          f"(omit it for the linear, infinitesimal-amplitude RAO)")
+    return float(amplitude)
+
+
+@dataclass(frozen=True)
+class RAO:
+    """Response amplitude operators over periods (module docstring).
+
+    Attributes
+    ----------
+    periods : ndarray, shape (n,)
+        Ship motion periods [s].
+    input : str
+        ``roll`` (theta1y) or ``pitch`` (theta1x).
+    outputs : tuple of str
+        Output names (``psi_i``, ``psi_o`` crane frame, ``psi_i_inertial``,
+        ``psi_o_inertial``, ``T1..``).
+    units : tuple of str
+        ``deg/deg`` or ``N/deg`` per output.
+    response : ndarray, shape (n, n_outputs), complex
+        RAO per degree of the input, edge units.
+    law, mechanism : str
+        Tension law and mechanism kind.
+    amplitude_deg : float or None
+        Ship amplitude of the equivalent linearisation [deg]; None: linear.
+    gains : ndarray, shape (n, K) or (0,)
+        Describing-function damper gains per period and tagline [N s/m] (empty without an
+        amplitude).
+    peak : ndarray, shape (n, n_outputs) or None
+        Steady-state amplitude per degree with an amplitude (harmonic balance); None: linear
+        (``|response|``).
+    harmonics : int
+        Odd harmonics balanced (0 for the linear RAO).
+    """
+
+    periods: np.ndarray
+    input: str
+    outputs: tuple[str, ...]
+    units: tuple[str, ...]
+    response: np.ndarray
+    law: str
+    mechanism: str
+    amplitude_deg: float | None = None
+    gains: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    peak: np.ndarray | None = None
+    harmonics: int = 0
+
+    @property
+    def amplitude(self) -> np.ndarray:
+        """Steady-state amplitude per degree (deg/deg, N/deg), shape (n, n_outputs)."""
+        return np.abs(self.response) if self.peak is None else self.peak
+
+    @property
+    def first_harmonic(self) -> np.ndarray:
+        """``|first harmonic|`` per degree, shape (n, n_outputs)."""
+        return np.abs(self.response)
+
+    @property
+    def phase_deg(self) -> np.ndarray:
+        """Phase lead on the input [deg] in (-180, 180], shape (n, n_outputs)."""
+        return np.degrees(np.angle(self.response))
+
+    def rows(self) -> list[dict[str, Any]]:
+        """One row per period and output: ``period_s, input, output, amplitude, phase_deg``
+        (and ``first_harmonic`` with an amplitude)."""
+        amp, ph, first = self.amplitude, self.phase_deg, self.first_harmonic
+        rows = []
+        for i, t in enumerate(self.periods):
+            for k, name in enumerate(self.outputs):
+                row = {"period_s": float(t), "input": self.input, "output": name,
+                       "amplitude": float(amp[i, k]), "phase_deg": float(ph[i, k])}
+                if self.peak is not None:
+                    row["first_harmonic"] = float(first[i, k])
+                rows.append(row)
+        return rows
+
+    def to_xarray(self) -> Any:
+        """``xarray.Dataset`` on ``period``: ``<output>_amplitude`` and ``<output>_phase``."""
+        import xarray as xr
+
+        from cditm._version import __version__
+
+        data = {}
+        for k, name in enumerate(self.outputs):
+            data[f"{name}_amplitude"] = ("period", self.amplitude[:, k],
+                                         {"units": self.units[k],
+                                          "long_name": f"RAO of {name} per degree of "
+                                                       f"{self.input}"})
+            data[f"{name}_phase"] = ("period", self.phase_deg[:, k],
+                                     {"units": "deg", "long_name": f"phase lead of {name} on "
+                                                                   f"the {self.input}"})
+            if self.peak is not None:
+                data[f"{name}_first_harmonic"] = ("period", self.first_harmonic[:, k],
+                                                  {"units": self.units[k],
+                                                   "long_name": f"first harmonic of {name}"})
+        for q in range(self.gains.shape[1] if self.gains.ndim == 2 else 0):
+            data[f"gain{q + 1}"] = ("period", self.gains[:, q],
+                                    {"units": "N s/m", "long_name": f"equivalent damper gain "
+                                                                    f"of tagline {q + 1}"})
+        attrs = {"input": self.input, "law": self.law, "mechanism": self.mechanism,
+                 "amplitude_deg": "linear" if self.amplitude_deg is None
+                 else f"{self.amplitude_deg:g}", "harmonics": self.harmonics,
+                 "cditm_version": __version__}
+        return xr.Dataset(data, coords={"period": ("period", self.periods, {"units": "s"})},
+                          attrs=attrs)
+
+
+def rao(config: Config | None = None, law: str | TensionLaw = "damping",
+        mechanism: Mechanism | str | None = None, input: str = "roll",
+        periods: Any = (2.0, 4.0, 6.0, 8.0, 10.0, 12.0), outputs: Any = None,
+        amplitude_deg: float | None = None, model: LinearModel | None = None,
+        harmonics: int = 7) -> RAO:
+    """Response amplitude operators (module docstring).
+
+    Parameters
+    ----------
+    config : Config, optional
+        Model parameters (default Table 1).
+    law : str or TensionLaw
+        Tension law.
+    mechanism : Mechanism or str, optional
+        Overrides the configuration's mechanism.
+    input : {"roll", "pitch"}
+        Ship motion: roll theta1y about y1 or pitch theta1x about x1.
+    periods : array_like
+        Periods [s], > 0.
+    outputs : sequence of str, optional
+        Output names (default all of the model's).
+    amplitude_deg : float, optional
+        Ship amplitude [deg] of the equivalent linearisation; None: linear.
+    model : LinearModel, optional
+        A model from :func:`cditm.linearize` to reuse (then ``config``, ``law`` and
+        ``mechanism`` are ignored).
+    harmonics : int
+        Odd harmonics of the balance with an amplitude (1: the describing function).
+    """
+    periods = check_periods(periods)
+    amplitude_deg = check_amplitude(amplitude_deg)
+    if input not in INPUTS:
+        raise ConfigError(f"input={input!r} is not a ship motion input; allowed: "
+                          f"{', '.join(INPUTS)}")
+    model = model or linearize(config, law=law, mechanism=mechanism)
+    rows = model.output_index(outputs)
+    names = tuple(model.outputs[i] for i in rows)
+    omega = 2.0 * math.pi / periods
+    gains = np.zeros(0)
+    peak = None
+    if amplitude_deg is None or describing.require_split(model) is None:
+        h = model.frequency_response(omega, input, names)
+        harmonics = 0
+    else:
+        h = np.empty((periods.size, len(names)), dtype=complex)
+        peak = np.empty((periods.size, len(names)))
+        gains = np.empty((periods.size, model.split.delta.size))
+        amp = amplitude_deg * DEG
+        for i, w in enumerate(omega):
+            gains[i] = describing.regular(model, float(w), input, amp).gains
+            pb = describing.harmonic_balance(model, float(w), input, amp, harmonics)
+            h[i] = pb.first[rows]
+            peak[i] = pb.half_range[rows] / amp
+    units = tuple("N/deg" if model.output_units[i] == "N" else "deg/deg" for i in rows)
+    scale = np.array([DEG if u == "N/deg" else 1.0 for u in units])
+    return RAO(periods, input, names, units, h * scale, model.law, model.mechanism,
+               amplitude_deg, gains, None if peak is None else peak * scale, harmonics)
