@@ -1,0 +1,206 @@
+"""Spectral response in a sea state: wave spectrum -> vessel RAO -> swing RAO, with the band
+statistically linearised.
+
+For long-crested waves of spectrum ``S(w)`` (full scale, :mod:`cditm.sea.spectra`) and a
+vessel with roll and pitch RAOs ``R_d(w)`` [rad/m] (:mod:`cditm.sea.vessel`), output ``z`` of
+the linear model responds to the wave elevation with ``H_z(w) = sum_d H_zd(w_m) R_d(w)``,
+``w_m = w sqrt(lambda)`` the model-scale frequency under Froude scale ``lambda`` (angles are
+unchanged, ITTC 7.5-02-07-03.1), and (DNV-RP-C205 section 3.5.6 / DNV-RP-H103 ch. 7,
+response spectrum of a linear system)::
+
+    S_z(w) = |H_z(w)|^2 S(w),   m_n = integral of w_m^n S_z   (model-scale moments)
+
+Significant amplitude ``2 sqrt(m0)`` (half the significant double amplitude ``4 sqrt(m0)``);
+zero up-crossing period ``Tz = 2 pi sqrt(m0 / m2)``; most probable maximum over a duration
+``tau`` of a narrow-band Gaussian process with Rayleigh peaks, ``sqrt(2 m0 ln(tau / Tz))``
+(DNV-RP-C205 3.3.2, Ochi 1998).
+
+The damping law's clip is replaced by the statistical-linearisation gain per tagline
+(:func:`cditm.linear.describing.gaussian_gain`) for the standard deviation of its length rate,
+which itself depends on the gains: iterated to convergence (Newton on ``log sigma``), as
+OrcaFlex and similar frequency-domain tools iterate the linearised drag of a riser or mooring
+line until the response statistics stop changing. The vessel's translations are not inputs of
+the linear model (roll and pitch only) and are left out.
+
+Pure functions; model-scale SI inside, degrees at the edges (the result's fields).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from cditm.config import Config
+from cditm.errors import ConfigError
+from cditm.laws import TensionLaw
+from cditm.linear import describing
+from cditm.linear.linearize import INPUTS, LinearModel, linearize
+from cditm.mechanism import Mechanism
+from cditm.sea import spectra
+from cditm.sea.irregular import SeaSpec
+from cditm.sea.vessel import ParametricVessel, RAOTable
+
+N_OMEGA = 1500  # frequency points over the sea's energy band (4000: same to 4e-6)
+DEG = 180.0 / math.pi
+
+
+@dataclass(frozen=True)
+class SeaResponse:
+    """Statistics of the linear response in a sea state (module docstring).
+
+    Attributes
+    ----------
+    outputs, units : tuple of str
+        Output names and units of the statistics (deg or N).
+    omega : ndarray, shape (n,)
+        Model-scale angular frequencies [rad/s].
+    density : ndarray, shape (n, p)
+        Response spectra at ``omega``, model scale [deg^2 s/rad or N^2 s/rad].
+    m0 : ndarray, shape (p,)
+        Variances [deg^2 or N^2].
+    tz : ndarray, shape (p,)
+        Zero up-crossing periods [s], model scale.
+    significant : ndarray, shape (p,)
+        Significant amplitudes ``2 sqrt(m0)`` [deg or N].
+    mpm : ndarray, shape (p,)
+        Most probable maxima over ``duration`` [deg or N].
+    duration : float
+        Duration of the most probable maximum [s], model scale.
+    ship_significant : dict of str to float
+        Significant roll and pitch amplitude of the ship [deg].
+    gains, rate_std : ndarray, shape (K,)
+        Statistical-linearisation gains [N s/m] and length-rate standard deviations [m/s]
+        (empty for a law without a band).
+    iterations : int
+        Iterations of the statistical linearisation.
+    description : dict
+        The sea state, vessel and scale (JSON-ready).
+    """
+
+    outputs: tuple[str, ...]
+    units: tuple[str, ...]
+    omega: np.ndarray = field(repr=False)
+    density: np.ndarray = field(repr=False)
+    m0: np.ndarray
+    tz: np.ndarray
+    significant: np.ndarray
+    mpm: np.ndarray
+    duration: float
+    ship_significant: dict[str, float]
+    gains: np.ndarray
+    rate_std: np.ndarray
+    iterations: int
+    description: dict[str, Any]
+
+    def rows(self) -> list[dict[str, Any]]:
+        """One row per output: significant amplitude, most probable maximum, Tz, std."""
+        return [{"output": name, "unit": self.units[k], "significant": float(self.significant[k]),
+                 "mpm": float(self.mpm[k]), "std": float(math.sqrt(self.m0[k])),
+                 "tz_s": float(self.tz[k])} for k, name in enumerate(self.outputs)]
+
+
+def sea_response(sea: SeaSpec, config: Config | None = None, law: str | TensionLaw = "damping",
+                 mechanism: Mechanism | str | None = None,
+                 vessel: ParametricVessel | RAOTable | None = None,
+                 duration: float = 3 * 3600.0, outputs: Any = None,
+                 model: LinearModel | None = None, n_omega: int = N_OMEGA,
+                 linearise_band: bool = True) -> SeaResponse:
+    """Response statistics of the crane in sea state ``sea`` (module docstring).
+
+    Parameters
+    ----------
+    sea : SeaSpec
+        Sea state (full scale), heading and Froude scale; its seed is not used (a spectral
+        result is the ensemble of all realisations).
+    config : Config, optional
+        Model parameters (default Table 1).
+    law : str or TensionLaw
+        Tension law.
+    mechanism : Mechanism or str, optional
+        Overrides the configuration's mechanism.
+    vessel : ParametricVessel or RAOTable, optional
+        Vessel (default the built-in parametric vessel).
+    duration : float
+        Duration of the most probable maximum [s] at **full** scale (default 3 h, the usual
+        design storm), divided by ``sqrt(lambda)`` for the model.
+    outputs : sequence of str, optional
+        Output names (default all).
+    model : LinearModel, optional
+        A linear model to reuse.
+    n_omega : int
+        Frequency points over the sea's energy band.
+    linearise_band : bool
+        Statistically linearise the damping law's band (False: the infinitesimal model).
+    """
+    if not (math.isfinite(duration) and duration > 0):
+        raise ConfigError(f"duration={duration!r} s must be finite and > 0")
+    model = model or linearize(config, law=law, mechanism=mechanism)
+    rows = model.output_index(outputs)
+    names = tuple(model.outputs[i] for i in rows)
+    vessel = vessel or ParametricVessel()
+    heading = sea.heading
+    if heading is None:
+        heading = vessel.default_heading() if isinstance(vessel, RAOTable) else None
+        heading = 90.0 if heading is None else heading
+    lam = sea.froude_scale
+    w_lo, w_hi = spectra.energy_band(sea.hs, sea.tp, sea.gamma_used)
+    w_full = np.linspace(w_lo, w_hi, int(n_omega))
+    s_wave = sea.density(w_full)
+    raos = vessel.rao(w_full, heading)
+    ignored = [d for d, z in raos.items() if d not in INPUTS and np.any(np.abs(z) > 0)]
+    if ignored:
+        warnings.warn(f"the vessel's {', '.join(ignored)} are not inputs of the linear model "
+                      f"(roll and pitch only) and are left out", stacklevel=2)
+    w_model = w_full * math.sqrt(lam)
+    _check_damped(model, float(w_model[0]), float(w_model[-1]))
+    active = [d for d in INPUTS if d in raos and np.any(raos[d] != 0)] or [INPUTS[0]]
+    split = describing.require_split(model, "a sea state") if linearise_band else None
+    gains = rate = np.zeros(0)
+    iterations = 0
+    if split is not None:
+        def rates_of(g: np.ndarray) -> np.ndarray:
+            m = split.model(g)
+            hv = sum(describing.rate_response(split, m, w_model, m.input_index(d))
+                     * raos[d][:, None] for d in active)
+            return np.sqrt(np.trapezoid(np.abs(hv) ** 2 * s_wave[:, None], w_full, axis=0))
+
+        def gain_of(v: np.ndarray) -> np.ndarray:
+            return np.where(split.delta > 0, describing.gaussian_gain(v, split.c, split.delta),
+                            0.0)
+
+        gains, rate, iterations = describing.solve_gains(rates_of, gain_of, split.nominal_gains)
+        model = split.model(gains, model.law)
+    h = sum(model.frequency_response(w_model, d, names) * raos[d][:, None] for d in active)
+    units = tuple("N" if model.output_units[i] == "N" else "deg" for i in rows)
+    scale = np.array([1.0 if u == "N" else DEG for u in units])
+    density_full = np.abs(h * scale) ** 2 * s_wave[:, None]  # per full-scale rad/s
+    m0 = np.trapezoid(density_full, w_full, axis=0)
+    m2 = lam * np.trapezoid(w_full[:, None] ** 2 * density_full, w_full, axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tz = 2.0 * math.pi * np.sqrt(m0 / m2)
+        tau = duration / math.sqrt(lam)
+        mpm = np.sqrt(2.0 * m0 * np.log(np.maximum(tau / tz, 1.0)))
+    ship = {d: float(2.0 * DEG * math.sqrt(np.trapezoid(np.abs(raos[d]) ** 2 * s_wave, w_full)))
+            if d in raos else 0.0 for d in INPUTS}
+    desc = {"hs_m": sea.hs, "tp_s": sea.tp, "sea_state": sea.sea_state, "spectrum": sea.spectrum,
+            "gamma": sea.gamma_used, "heading_deg": float(heading), "froude_scale": lam,
+            "law": model.law, "mechanism": model.mechanism, **vessel.describe()}
+    return SeaResponse(names, units, w_model, density_full / math.sqrt(lam), m0, tz,
+                       2.0 * np.sqrt(m0), mpm, tau, ship, gains, rate, iterations, desc)
+
+
+def _check_damped(model: LinearModel, lo: float, hi: float) -> None:
+    """Refuse an undamped swing mode inside the sea's band: its stationary response is
+    unbounded (a linear oscillator without damping driven by a continuous spectrum)."""
+    lam = model.eigenvalues()
+    for v in lam:
+        if lo <= abs(v.imag) <= hi and v.real > -1e-9 * abs(v):
+            raise ConfigError(
+                f"law={model.law!r}: an undamped mode (period {2 * math.pi / abs(v.imag):.4g} s) "
+                f"lies inside the sea's band ({2 * math.pi / hi:.3g}-{2 * math.pi / lo:.3g} s): "
+                f"its linear spectral response is unbounded; allowed: a law with damping, or "
+                f"a time-domain run (cditm simulate --sea-state)")
