@@ -727,4 +727,4 @@ def _mode(name: str, eig: np.ndarray, participation: float) -> Mode:
     wd = max(abs(l1.imag), abs(l2.imag))
     damped = 2.0 * math.pi / wd if wd > 1e-12 * max(wn, 1.0) else None
     order = tuple(sorted(eig, key=lambda v: (-v.imag, v.real)))
-    return Mode(name, order, natural, damped, float(zeta), participation)
+    return Mode(name, order, natural, damped, float(zeta) + 0.0, participation)

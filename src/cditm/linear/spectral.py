@@ -204,3 +204,84 @@ def _check_damped(model: LinearModel, lo: float, hi: float) -> None:
                 f"lies inside the sea's band ({2 * math.pi / hi:.3g}-{2 * math.pi / lo:.3g} s): "
                 f"its linear spectral response is unbounded; allowed: a law with damping, or "
                 f"a time-domain run (cditm simulate --sea-state)")
+
+
+@dataclass(frozen=True)
+class TimeDomainCheck:
+    """Significant amplitudes ``2 std`` of time-domain runs over seeds.
+
+    Attributes
+    ----------
+    outputs : tuple of str
+        Output names.
+    seeds : tuple of int
+        Seeds of the realisations.
+    values : ndarray, shape (n_seeds, p)
+        ``2 std`` of each output over the window, per seed [deg or N].
+    mean, half_ci : ndarray, shape (p,)
+        Mean over the seeds and the half-width of its 95 % confidence interval (Student t).
+    t_end, window_start : float
+        Duration and start of the evaluation window [s], model scale.
+    """
+
+    outputs: tuple[str, ...]
+    seeds: tuple[int, ...]
+    values: np.ndarray
+    mean: np.ndarray
+    half_ci: np.ndarray
+    t_end: float
+    window_start: float
+
+
+def time_domain_check(sea: SeaSpec, seeds: Any, t_end: float = 300.0,
+                      window_start: float = 20.0, config: Config | None = None,
+                      law: str | TensionLaw = "damping",
+                      mechanism: Mechanism | str | None = None,
+                      vessel: ParametricVessel | RAOTable | None = None,
+                      outputs: Any = ("psi_i", "psi_i_inertial")) -> TimeDomainCheck:
+    """Time-domain runs of ``sea`` with each seed: the statistics to compare with
+    :func:`sea_response` (``2 std`` is the significant amplitude of a Gaussian process).
+
+    Parameters
+    ----------
+    sea : SeaSpec
+        Sea state; its seed is replaced by each of ``seeds``.
+    seeds : sequence of int
+        Seeds (>= 0).
+    t_end : float
+        Duration of each run [s], model scale.
+    window_start : float
+        Start of the statistics [s] (after the transient).
+    config, law, mechanism, vessel
+        As :func:`sea_response`.
+    outputs : sequence of str
+        Output variables of the runs (``psi_i``, ``psi_i_inertial``, ``T1``, ...).
+    """
+    import dataclasses
+
+    from scipy import stats
+
+    from cditm.sea.irregular import IrregularMotion
+    from cditm.simulate import simulate
+
+    seeds = tuple(int(s) for s in seeds)
+    if not seeds:
+        raise ConfigError("seeds=() is not allowed; allowed: at least one seed")
+    names = tuple(outputs)
+    values = []
+    for seed in seeds:
+        exc = IrregularMotion.from_sea(dataclasses.replace(sea, seed=seed), vessel)
+        r = simulate(config, law=law, mechanism=mechanism, excitation=exc, t_end=t_end,
+                     window_start=window_start)
+        if not r.success:
+            raise ConfigError(f"seed={seed}: the time-domain run {r.message}")
+        sel = r.t >= window_start
+        values.append([2.0 * float(np.std(r[n][sel])) for n in names])
+    arr = np.array(values)
+    mean = arr.mean(axis=0)
+    if len(seeds) > 1:
+        half = stats.t.ppf(0.975, len(seeds) - 1) * arr.std(axis=0, ddof=1) / math.sqrt(
+            len(seeds))
+    else:
+        half = np.full(mean.shape, math.nan)
+    return TimeDomainCheck(names, seeds, arr, mean, half, float(t_end), float(window_start))

@@ -1,0 +1,294 @@
+"""``cditm modes`` and ``cditm rao``: the linear analysis about the static equilibrium."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any
+
+from cditm.cli.common import add_config_options, load_config, print_json
+from cditm.laws import law_names
+
+DEFAULT_PERIODS = "2:20:0.5"
+
+
+def register(sub: Any) -> None:
+    """Add this module's sub-commands to the ``cditm`` parser."""
+    p = sub.add_parser("modes", help="natural periods and damping ratios of the swing modes, "
+                                     "with the law and as a free pendulum")
+    add_config_options(p)
+    p.add_argument("--law", choices=law_names(), default="damping",
+                   help="tension law (default damping)")
+    p.add_argument("--amplitude", type=float, metavar="DEG",
+                   help="equivalent linearisation for regular ship motion of this amplitude "
+                        "(describing function; default: infinitesimal motion)")
+    p.add_argument("--input", choices=("roll", "pitch"), default="roll",
+                   help="ship motion of --amplitude (default roll)")
+    p.add_argument("--period", type=float, metavar="S",
+                   help="period of --amplitude [s] (default the config's, 6)")
+
+    p = sub.add_parser("rao", help="response amplitude operators per degree of roll or pitch, "
+                                   "or the spectral response in a sea state")
+    add_config_options(p)
+    p.add_argument("--law", choices=law_names(), default="damping",
+                   help="tension law (default damping)")
+    p.add_argument("--input", choices=("roll", "pitch"), default="roll",
+                   help="ship motion: roll theta1y (default) or pitch theta1x")
+    p.add_argument("--periods", default=DEFAULT_PERIODS, metavar="LIST|A:B:STEP",
+                   help=f"periods [s]: 2,4,6,10 or start:stop:step (default {DEFAULT_PERIODS})")
+    p.add_argument("--outputs", metavar="A,B",
+                   help="outputs: psi_i, psi_o (crane frame), psi_i_inertial, psi_o_inertial, "
+                        "T1.. (default all)")
+    p.add_argument("--amplitude", type=float, metavar="DEG",
+                   help="ship amplitude [deg]: equivalent linearisation of the band (default: "
+                        "linear, infinitesimal amplitude)")
+    p.add_argument("--harmonics", type=int, default=7, metavar="N",
+                   help="odd harmonics balanced with --amplitude (1: the describing function; "
+                        "default 7)")
+    p.add_argument("--plot", metavar="FILE.png", help="Bode-style figure (or sea spectra)")
+    p.add_argument("--out", action="append", default=[], metavar="FILE",
+                   help="write the table (.csv or .nc; repeatable)")
+    g = p.add_argument_group("sea state (spectral response instead of RAOs)")
+    g.add_argument("--sea-state", type=int, metavar="N", help="WMO sea-state code 0-9")
+    g.add_argument("--hs", type=float, metavar="M", help="significant wave height [m]")
+    g.add_argument("--tp", type=float, metavar="S", help="peak period [s]")
+    g.add_argument("--spectrum", choices=("jonswap", "pm"), help="wave spectrum (jonswap)")
+    g.add_argument("--gamma", type=float, help="JONSWAP peak enhancement (default DNV rule)")
+    g.add_argument("--heading", type=float, metavar="DEG",
+                   help="wave heading to the bow [deg]: 0 following, 90 beam (default), 180 head")
+    g.add_argument("--froude-scale", type=float, metavar="LAMBDA",
+                   help="full-scale/model length ratio: a full-scale sea drives the lab rig")
+    g.add_argument("--rao", dest="rao_file", metavar="FILE.csv",
+                   help="vessel RAO table (default: parametric)")
+    g.add_argument("--duration", type=float, default=10800.0, metavar="S",
+                   help="full-scale duration of the most probable maximum [s] (default 3 h)")
+    g.add_argument("--seed", type=int, metavar="S",
+                   help="also run the time domain from this seed (compare over --seeds)")
+    g.add_argument("--seeds", type=int, default=1, metavar="N",
+                   help="time-domain realisations from --seed (default 1)")
+    g.add_argument("--t-end", type=float, default=300.0, metavar="S",
+                   help="duration of each time-domain run [s], model scale (default 300)")
+
+
+def _csv_list(text: str | None) -> list[str] | None:
+    if text is None:
+        return None
+    return [w.strip() for w in text.split(",") if w.strip()]
+
+
+def _equivalent_model(model: Any, args: argparse.Namespace, config: Any) -> Any:
+    """The describing-function model at ``--amplitude`` (the model itself without one)."""
+    from cditm.linear import describing
+    from cditm.linear.rao import check_amplitude, check_periods
+
+    amp = check_amplitude(args.amplitude)
+    if amp is None:
+        return model
+    period = float(check_periods([args.period if args.period is not None
+                                  else config.period])[0])
+    if describing.require_split(model) is None:
+        return model
+    return describing.regular(model, 2 * math.pi / period, args.input, math.radians(amp)).model
+
+
+def cmd_modes(args: argparse.Namespace) -> int:
+    from cditm.linear import linearize
+
+    config = load_config(args)
+    systems = []
+    for label, law in (("with", args.law), ("without", "none")):
+        model = _equivalent_model(linearize(config, law=law), args, config)
+        systems.append((label, law, model))
+    kind = config.mechanism.kind
+    modes = [{"system": label, "law": law, "mechanism": kind if law != "none" else "none",
+              **m.as_dict()} for label, law, model in systems for m in model.modes()]
+    excitation = ("infinitesimal motion" if args.amplitude is None else
+                  f"equivalent linearisation, {args.input} {args.amplitude:g} deg, period "
+                  f"{args.period if args.period is not None else config.period:g} s")
+    if args.json:
+        print_json({"law": args.law, "mechanism": kind, "linearisation": excitation,
+                    "modes": modes})
+        return 0
+    print(f"swing modes about the rest pose, ship at rest ({excitation}); law {args.law}, "
+          f"mechanism {kind}; free pendulum: law none")
+    print(f"{'system':<8} {'law':<15} {'mode':<26} {'period [s]':>11} {'damped [s]':>11} "
+          f"{'damping ratio':>14}")
+    for m in modes:
+        damped = "-" if m["damped_period_s"] is None else f"{m['damped_period_s']:.4f}"
+        zeta = "-" if not math.isfinite(m["damping_ratio"]) else f"{m['damping_ratio']:.4f}"
+        note = " (overdamped)" if math.isfinite(m["damping_ratio"]) and m["damping_ratio"] > 1 \
+            else (" (unstable)" if m["damping_ratio"] < 0 else "")
+        print(f"{m['system']:<8} {m['law']:<15} {m['mode']:<26} {m['period_s']:>11.4f} "
+              f"{damped:>11} {zeta:>14}{note}")
+    print("period: undamped natural period 2 pi / w_n; damped: 2 pi / Im(lambda)")
+    return 0
+
+
+def cmd_rao(args: argparse.Namespace) -> int:
+    from cditm.linear import linearize
+    from cditm.linear.rao import check_amplitude, parse_periods, rao
+    from cditm.output import check_output_path
+
+    config = load_config(args)
+    outs = [check_output_path(p) for p in args.out]
+    if args.plot:
+        from cditm.plotting import check_figure_path
+
+        check_figure_path(args.plot)
+    outputs = _csv_list(args.outputs)
+    sea = _sea_spec(args)
+    if sea is not None:
+        return _cmd_sea(args, config, sea, outputs, outs)
+    periods = parse_periods(args.periods)
+    amplitude = check_amplitude(args.amplitude)
+    model = linearize(config, law=args.law)
+    result = rao(model=model, input=args.input, periods=periods, outputs=outputs,
+                 amplitude_deg=amplitude, harmonics=args.harmonics)
+    if outs:
+        from cditm.output import write_dataset
+
+        ds = result.to_xarray()
+        ds.attrs["config"] = _config_json(config)
+        for path in outs:
+            write_dataset(ds, path)
+    if args.plot:
+        from cditm.plotting_linear import plot_rao
+
+        how = "linear" if amplitude is None else f"{args.input} {amplitude:g} deg"
+        plot_rao([(f"{args.law} ({how})", result)], args.plot,
+                 f"cditm RAO per degree of {args.input}: law {args.law}, mechanism "
+                 f"{model.mechanism}")
+    if args.json:
+        print_json({"law": args.law, "mechanism": model.mechanism, "input": args.input,
+                    "amplitude_deg": amplitude, "harmonics": result.harmonics,
+                    "rows": result.rows()})
+        return 0
+    how = ("linear (infinitesimal amplitude)" if amplitude is None else
+           f"{args.input} amplitude {amplitude:g} deg, harmonic balance of "
+           f"{result.harmonics} odd harmonic(s)")
+    print(f"RAO per degree of {args.input}: law {args.law}, mechanism {model.mechanism}, {how}")
+    print(f"{'period [s]':>10}  {'output':<15} {'amplitude':>11} {'unit':<8} {'phase [deg]':>11}")
+    for row, unit in zip(result.rows(), _units(result), strict=True):
+        print(f"{row['period_s']:>10.4g}  {row['output']:<15} {row['amplitude']:>11.5g} "
+              f"{unit:<8} {row['phase_deg']:>11.2f}")
+    return 0
+
+
+def _units(result: Any) -> list[str]:
+    return [u for _ in result.periods for u in result.units]
+
+
+def _config_json(config: Any) -> str:
+    import json
+
+    return json.dumps(config.as_dict())
+
+
+def _sea_spec(args: argparse.Namespace) -> Any:
+    """The sea state the options ask for, or None (RAOs)."""
+    from cditm.errors import ConfigError
+
+    given = [n for n in ("sea_state", "hs", "tp", "spectrum", "gamma", "heading",
+                         "froude_scale", "rao_file", "seed") if getattr(args, n) is not None]
+    if not given:
+        return None
+    if args.sea_state is None and (args.hs is None or args.tp is None):
+        raise ConfigError(f"--{given[0].replace('_file', '').replace('_', '-')} needs a sea "
+                          f"state: give --sea-state N (or --hs M with --tp S)")
+    if args.amplitude is not None:
+        raise ConfigError("--amplitude is for regular motion; a sea state is statistically "
+                          "linearised (drop --amplitude)")
+    from cditm.sea.irregular import SeaSpec
+
+    kwargs: dict[str, Any] = {"seed": 0 if args.seed is None else args.seed, "hs": args.hs,
+                              "tp": args.tp, "sea_state": args.sea_state, "gamma": args.gamma,
+                              "heading": args.heading}
+    if args.spectrum is not None:
+        kwargs["spectrum"] = args.spectrum
+    if args.froude_scale is not None:
+        kwargs["froude_scale"] = args.froude_scale
+    return SeaSpec(**kwargs)
+
+
+def _cmd_sea(args: argparse.Namespace, config: Any, sea: Any, outputs: Any, outs: Any) -> int:
+    from cditm.errors import ConfigError
+    from cditm.linear import linearize
+    from cditm.linear.spectral import sea_response, time_domain_check
+    from cditm.sea.vessel import read_rao_csv
+
+    vessel = read_rao_csv(args.rao_file) if args.rao_file else None
+    if args.seeds < 1:
+        raise ConfigError(f"--seeds {args.seeds} is not allowed; allowed: an integer >= 1")
+    model = linearize(config, law=args.law)
+    response = sea_response(sea, model=model, vessel=vessel, duration=args.duration,
+                            outputs=outputs)
+    check = None
+    if args.seed is not None:
+        check = time_domain_check(sea, range(args.seed, args.seed + args.seeds),
+                                  t_end=args.t_end, config=config, law=args.law,
+                                  vessel=vessel, outputs=response.outputs)
+    if outs:
+        import xarray as xr
+
+        from cditm.output import write_dataset
+
+        data = {f"S_{n}": ("omega", response.density[:, k],
+                           {"units": f"{response.units[k]}^2 s/rad",
+                            "long_name": f"response spectrum of {n}, model scale"})
+                for k, n in enumerate(response.outputs)}
+        ds = xr.Dataset(data, coords={"omega": ("omega", response.omega, {"units": "rad/s"})},
+                        attrs={k: str(v) for k, v in response.description.items()})
+        for path in outs:
+            write_dataset(ds, path)
+    if args.plot:
+        from cditm.plotting_linear import plot_sea_response
+
+        plot_sea_response(response, args.plot, f"cditm response spectra: {_sea_label(sea)}, "
+                                               f"law {args.law}")
+    td = None
+    if check is not None:
+        td = {"seeds": list(check.seeds), "t_end_s": check.t_end,
+              "window_start_s": check.window_start,
+              "rows": [{"output": n, "mean_significant": float(check.mean[k]),
+                        "half_ci95": float(check.half_ci[k]),
+                        "per_seed": check.values[:, k].tolist()}
+                       for k, n in enumerate(check.outputs)]}
+    if args.json:
+        print_json({"sea": response.description, "law": args.law,
+                    "ship_significant_deg": response.ship_significant,
+                    "duration_model_s": response.duration, "gains_N_s_per_m":
+                    response.gains.tolist(), "iterations": response.iterations,
+                    "rows": response.rows(), "time_domain": td})
+        return 0
+    ship = ", ".join(f"{d} {v:.3f} deg" for d, v in response.ship_significant.items())
+    print(f"spectral response: {_sea_label(sea)}, law {args.law}, mechanism {model.mechanism}")
+    print(f"ship significant amplitude (2 sqrt(m0)): {ship}")
+    if response.gains.size:
+        print("statistical linearisation of the band: gains "
+              + ", ".join(f"{g:.4g}" for g in response.gains)
+              + f" N s/m ({response.iterations} iterations)")
+    print(f"{'output':<15} {'unit':<5} {'significant':>12} {'MPM':>10} {'std':>10} "
+          f"{'Tz [s]':>8}" + (f" {'time domain':>12} {'95% CI':>8}" if td else ""))
+    for k, row in enumerate(response.rows()):
+        extra = (f" {check.mean[k]:>12.4g} {check.half_ci[k]:>8.2g}" if check is not None
+                 else "")
+        print(f"{row['output']:<15} {row['unit']:<5} {row['significant']:>12.4g} "
+              f"{row['mpm']:>10.4g} {row['std']:>10.4g} {row['tz_s']:>8.3f}{extra}")
+    print(f"MPM: most probable maximum over {args.duration:g} s full scale "
+          f"({response.duration:.4g} s model scale), Rayleigh peaks")
+    if check is not None:
+        print(f"time domain: 2 std over {check.window_start:g}-{check.t_end:g} s, mean of "
+              f"{len(check.seeds)} seed(s) from {check.seeds[0]}", file=sys.stdout)
+    return 0
+
+
+def _sea_label(sea: Any) -> str:
+    where = f"sea state {sea.sea_state} " if sea.sea_state is not None else ""
+    scale = f", Froude 1:{sea.froude_scale:g}" if sea.froude_scale != 1 else ""
+    heading = "90 (default)" if sea.heading is None else f"{sea.heading:g}"
+    return (f"{where}Hs {sea.hs:g} m, Tp {sea.tp:g} s, {sea.spectrum}, heading {heading} deg"
+            f"{scale}")
+
+
+COMMANDS = {"modes": cmd_modes, "rao": cmd_rao}
