@@ -145,6 +145,10 @@ def cmd_rao(args: argparse.Namespace) -> int:
     model = linearize(config, law=args.law)
     result = rao(model=model, input=args.input, periods=periods, outputs=outputs,
                  amplitude_deg=amplitude, harmonics=args.harmonics)
+    if result.fallback_periods:
+        print(f"cditm: warning: the harmonic balance did not converge at "
+              f"{', '.join(f'{t:g}' for t in result.fallback_periods)} s; the describing "
+              f"function (one harmonic) is given there", file=sys.stderr)
     if outs:
         from cditm.output import write_dataset
 

@@ -134,8 +134,9 @@ def solve_gains(rates_of: Callable[[np.ndarray], np.ndarray], gain_of: Callable[
     model with ``gains`` responds with; ``gain_of(v)`` the equivalent gains. Returns the
     gains, the rates and the number of iterations.
     """
-    v = np.maximum(rates_of(nominal), 1e-300)
-    active = v > 1e-250
+    v = rates_of(nominal)
+    active = v > 1e-9 * max(float(np.max(v, initial=0.0)), 1e-300)  # the rest: not driven
+    v = np.maximum(v, 1e-300)
     k = v.size
     for it in range(1, MAX_ITER + 1):
         r = np.log(np.maximum(rates_of(gain_of(v)), 1e-300)) - np.log(v)
@@ -254,18 +255,27 @@ def harmonic_balance(model: LinearModel, omega: float, input: str, amplitude: fl
     samples : int, optional
         Time samples per period (default ``max(64, 16 harmonics)``).
     """
-    from scipy import optimize
-
     split = require_split(model)
     if split is None:
         raise ConfigError(f"law={model.law!r} has no band to balance; its RAO is linear")
     if isinstance(harmonics, bool) or not isinstance(harmonics, int) or not 1 <= harmonics <= 50:
         raise ConfigError(f"harmonics={harmonics!r} is not allowed; allowed: an integer 1-50")
+    m = samples or max(64, 16 * harmonics)
+    try:
+        return _balance(model, split, omega, input, amplitude, harmonics, m)
+    except ConfigError:  # the sampled clip's corners stalled the solver: sample finer
+        return _balance(model, split, omega, input, amplitude, harmonics, 4 * m)
+
+
+def _balance(model: LinearModel, split: TaglineSplit, omega: float, input: str,
+             amplitude: float, harmonics: int, m: int) -> Periodic:
+    """:func:`harmonic_balance` with ``m`` samples per period."""
+    from scipy import optimize
+
     j = model.input_index(input)
     const = split.constant
     k = split.delta.size
     order = 2 * np.arange(harmonics) + 1
-    m = samples or max(64, 16 * harmonics)
     t = np.arange(m) / m * (2.0 * math.pi / omega)
     phase = np.exp(1j * np.outer(t * omega, order))  # (M, N)
     s = 1j * omega * order
@@ -280,6 +290,7 @@ def harmonic_balance(model: LinearModel, omega: float, input: str, amplitude: fl
     h_vu = np.einsum("kn,hnm,hm->hk", split.Ly, p, b) + lu  # (N, K)
     u_hat = np.zeros(harmonics, dtype=complex)
     u_hat[0] = -1j * amplitude  # A sin(w t) = Re(-i A e^{i w t})
+    drive = [u_hat]  # the input harmonics the residual balances (amplitude continuation)
     gains0 = split.nominal_gains
 
     def forces(v_hat: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -288,23 +299,64 @@ def harmonic_balance(model: LinearModel, omega: float, input: str, amplitude: fl
         f_hat = 2.0 / m * (np.conj(phase).T @ f)  # (N, K)
         return v, f, f_hat
 
-    def residual(x: np.ndarray) -> np.ndarray:
-        v_hat = (x[:k * harmonics] + 1j * x[k * harmonics:]).reshape(harmonics, k)
-        _, _, f_hat = forces(v_hat)
-        r = v_hat - np.einsum("hkq,hq->hk", h_vf, f_hat) - h_vu * u_hat[:, None]
-        return np.concatenate([r.real.ravel(), r.imag.ravel()])
+    nk = k * harmonics
+
+    def unpack(x: np.ndarray) -> np.ndarray:
+        return (x[:nk] + 1j * x[nk:]).reshape(harmonics, k)
+
+    def residual(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        v_hat = unpack(x)
+        v, _, f_hat = forces(v_hat)
+        r = v_hat - np.einsum("hkq,hq->hk", h_vf, f_hat) - h_vu * drive[0][:, None]
+        # exact Jacobian: d clip / dv = c inside the band, 0 outside (AFT chain rule)
+        inside = np.abs(gains0[None] * v) < split.delta[None]
+        w = gains0[None] * inside  # (M, K)
+        ec = np.conj(phase).T * (2.0 / m)  # (N, M)
+        jac = np.zeros((2 * nk, 2 * nk))
+        eye = np.eye(harmonics)
+        for q in range(k):
+            d_re = (ec * w[:, q][None]) @ phase.real  # dF_q / dRe V_q, (N, N)
+            d_im = -(ec * w[:, q][None]) @ phase.imag
+            for kk in range(k):
+                blk_re = -h_vf[:, kk, q][:, None] * d_re
+                blk_im = -h_vf[:, kk, q][:, None] * d_im
+                if kk == q:
+                    blk_re = blk_re + eye
+                    blk_im = blk_im + 1j * eye
+                rows = np.arange(harmonics) * k + kk
+                cols = np.arange(harmonics) * k + q
+                jac[np.ix_(rows, cols)] = blk_re.real
+                jac[np.ix_(rows, cols + nk)] = blk_im.real
+                jac[np.ix_(rows + nk, cols)] = blk_re.imag
+                jac[np.ix_(rows + nk, cols + nk)] = blk_im.imag
+        return np.concatenate([r.real.ravel(), r.imag.ravel()]), jac
 
     eq = regular(model, omega, input, amplitude)
     v1 = rate_response(split, eq.model, np.array([omega]), j)[0] * u_hat[0]
-    x0 = np.zeros(2 * k * harmonics)
-    x0[:k], x0[k * harmonics:k * harmonics + k] = v1.real, v1.imag
-    sol = optimize.root(residual, x0, method="hybr", options={"xtol": 1e-12})
-    res = float(np.max(np.abs(residual(sol.x))))
+    x0 = np.zeros(2 * nk)
+    x0[:k], x0[nk:nk + k] = v1.real, v1.imag
     scale = float(np.max(np.abs(x0))) or 1.0
+
+    def solve(x_start: np.ndarray) -> tuple[np.ndarray, float]:
+        x, res = _newton(residual, x_start)
+        if not res <= 1e-8 * scale:  # a non-smooth corner stalled Newton: MINPACK from there
+            x = optimize.root(residual, x, jac=True, method="hybr",
+                              options={"xtol": 1e-13}).x
+            res = float(np.max(np.abs(residual(x)[0])))
+        return x, res
+
+    x, res = solve(x0)
+    if not res <= 1e-8 * scale:  # continuation in the amplitude from the linear solution
+        x = x0 * 0.0
+        for frac in np.linspace(0.125, 1.0, 8):
+            drive[0] = u_hat * frac
+            x, res = solve(x if frac > 0.125 else x0 * frac)
+        drive[0] = u_hat
     if not res <= 1e-8 * scale:
         raise ConfigError(f"the harmonic balance did not converge (residual {res:.2g} m/s); "
                           f"allowed: fewer harmonics, a smaller amplitude, or the linear model")
-    v_hat = (sol.x[:k * harmonics] + 1j * sol.x[k * harmonics:]).reshape(harmonics, k)
+    sol = optimize.OptimizeResult(x=x)
+    v_hat = unpack(sol.x)
     v, f, f_hat = forces(v_hat)
     # outputs: swing from the linear model with constant tensions, tensions = F_s + f
     h_zf = const.C[None] @ pg  # (N, p, K)
@@ -318,3 +370,29 @@ def harmonic_balance(model: LinearModel, omega: float, input: str, amplitude: fl
     z[:, rows] = f
     return Periodic(t, z, z_hat[0] / u_hat[0], 0.5 * (z.max(axis=0) - z.min(axis=0)), v,
                     harmonics, res)
+
+
+def _newton(residual: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]], x: np.ndarray,
+            max_iter: int = 60) -> tuple[np.ndarray, float]:
+    """Newton's method with a backtracking line search on ``|r|``; returns ``x`` and the
+    largest residual."""
+    r, jac = residual(x)
+    norm = float(np.linalg.norm(r))
+    for _ in range(max_iter):
+        try:
+            step = np.linalg.solve(jac, -r)
+        except np.linalg.LinAlgError:
+            step = np.linalg.lstsq(jac, -r, rcond=None)[0]
+        t = 1.0
+        while t > 1e-4:
+            r_new, jac_new = residual(x + t * step)
+            n_new = float(np.linalg.norm(r_new))
+            if n_new < (1.0 - 1e-4 * t) * norm:
+                break
+            t *= 0.5
+        else:
+            break
+        x, r, jac, norm = x + t * step, r_new, jac_new, n_new
+        if float(np.max(np.abs(r))) <= 1e-13 * max(1.0, float(np.max(np.abs(x)))):
+            break
+    return x, float(np.max(np.abs(r)))

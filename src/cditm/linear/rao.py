@@ -112,6 +112,9 @@ class RAO:
         (``|response|``).
     harmonics : int
         Odd harmonics balanced (0 for the linear RAO).
+    fallback_periods : tuple of float
+        Periods [s] where the harmonic balance did not converge and the describing function
+        (one harmonic) is given instead.
     """
 
     periods: np.ndarray
@@ -125,6 +128,7 @@ class RAO:
     gains: np.ndarray = field(default_factory=lambda: np.zeros(0))
     peak: np.ndarray | None = None
     harmonics: int = 0
+    fallback_periods: tuple[float, ...] = ()
 
     @property
     def amplitude(self) -> np.ndarray:
@@ -226,6 +230,7 @@ def rao(config: Config | None = None, law: str | TensionLaw = "damping",
     omega = 2.0 * math.pi / periods
     gains = np.zeros(0)
     peak = None
+    fallback: list[float] = []
     if amplitude_deg is None or describing.require_split(model) is None:
         h = model.frequency_response(omega, input, names)
         harmonics = 0
@@ -235,11 +240,19 @@ def rao(config: Config | None = None, law: str | TensionLaw = "damping",
         gains = np.empty((periods.size, model.split.delta.size))
         amp = amplitude_deg * DEG
         for i, w in enumerate(omega):
-            gains[i] = describing.regular(model, float(w), input, amp).gains
-            pb = describing.harmonic_balance(model, float(w), input, amp, harmonics)
+            eq = describing.regular(model, float(w), input, amp)
+            gains[i] = eq.gains
+            try:
+                pb = describing.harmonic_balance(model, float(w), input, amp, harmonics)
+            except ConfigError:  # rare: the balance stalls; keep the describing function
+                fallback.append(float(periods[i]))
+                h[i] = eq.model.frequency_response([w], input, names)[0]
+                peak[i] = np.abs(h[i])
+                continue
             h[i] = pb.first[rows]
             peak[i] = pb.half_range[rows] / amp
     units = tuple("N/deg" if model.output_units[i] == "N" else "deg/deg" for i in rows)
     scale = np.array([DEG if u == "N/deg" else 1.0 for u in units])
     return RAO(periods, input, names, units, h * scale, model.law, model.mechanism,
-               amplitude_deg, gains, None if peak is None else peak * scale, harmonics)
+               amplitude_deg, gains, None if peak is None else peak * scale, harmonics,
+               tuple(fallback))
