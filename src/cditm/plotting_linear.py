@@ -36,6 +36,12 @@ def plot_rao(raos: Sequence[tuple[str, Any]], path: str | Path, title: str = "",
                              sharex=True, squeeze=False)
     for k, name in enumerate(names):
         ax_a, ax_p = axes[0, k], axes[1, k]
+        peaks = [float(np.max(r.amplitude[:, r.outputs.index(name)])) for _, r in raos
+                 if name in r.outputs]
+        lows = [float(np.min(r.amplitude[:, r.outputs.index(name)])) for _, r in raos
+                if name in r.outputs]
+        # Bode style: a logarithmic amplitude when the curves span decades (a resonance)
+        log = bool(peaks) and min(lows) > 1e-9 * max(peaks) and max(peaks) > 20 * min(lows)
         for label, r in raos:
             if name not in r.outputs:
                 continue
@@ -44,6 +50,8 @@ def plot_rao(raos: Sequence[tuple[str, Any]], path: str | Path, title: str = "",
             ax_p.plot(r.periods, _break_wraps(r.phase_deg[:, q]), lw=1.1,
                       color=line.get_color())
             unit = r.units[q]
+        if log:
+            ax_a.set_yscale("log")
         ax_a.set_title(name, fontsize=9)
         ax_a.set_ylabel(f"amplitude [{unit}]")
         ax_p.set_ylabel("phase lead [deg]")

@@ -434,14 +434,21 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
     run = P.run_paper(workers=workers, progress=progress, sea_factory=sea_factory)
     t_sim = time.perf_counter() - started
     figures = write_figures(run, out_dir)
+    from cditm.studies import linear_study  # the linear analysis' section (issue 11)
+
+    linear = linear_study.run_linear_study()  # counted with the figures in the timing
+    linear_study.write_figure(linear, out_dir / "rao_with_vs_without.png")
+    info_figures = ["rao_with_vs_without.png"]
     t_fig = time.perf_counter() - started - t_sim
     timing = {"simulation_s": t_sim, "figures_s": t_fig,
               "total_s": time.perf_counter() - started,
               "workers": workers or os.cpu_count() or 1}
     md = render_markdown(run, figures, timing)
+    md = linear_study.add_to_report(md, linear, "rao_with_vs_without.png")
     write_text(out_dir / "report.md", md)
     write_text(out_dir / "report.html",
                markdown_to_html(md, out_dir, TITLE))
-    info = {"out_dir": str(out_dir), "figures": sorted(figures.values()), **timing,
+    info = {"out_dir": str(out_dir), "figures": sorted([*figures.values(), *info_figures]),
+            **timing,
             "report": [str(out_dir / "report.md"), str(out_dir / "report.html")]}
     return run, info
