@@ -191,3 +191,22 @@ def test_unknown_names_are_refused():
         model.frequency_response([1.0], "heave")
     with pytest.raises(ConfigError, match="output='T1'"):
         model.frequency_response([1.0], "roll", ["T1"])
+
+
+def test_winch_tracking_out_of_plane_mode_grows_at_its_linear_rate_in_the_time_domain():
+    """The modes predict a weakly unstable 37 rad/s out-of-plane mode; the solver agrees."""
+    from cditm.excitation import FixedBase
+
+    modes = {m.name: m for m in linearize(law="winch-tracking").modes()}
+    lam = modes["out-of-plane"].eigenvalues[0]
+    assert lam.real > 0.0  # growth rate ~0.13 1/s
+    r = cditm.simulate(Config(psi_o0=0.01), law="winch-tracking", t_end=22.0,
+                       excitation=FixedBase(), sample_dt=0.002)
+    y, t = r["psi_o_inertial"], r.t
+    n = round(2 * math.pi / lam.imag / 0.002)
+    fast = y - np.convolve(y, np.ones(n) / n, mode="same")  # the 37 rad/s part
+
+    def amp(t0):
+        return np.max(np.abs(fast[(t > t0) & (t < t0 + 1.0)]))
+
+    assert amp(20.0) / amp(4.0) == pytest.approx(math.exp(lam.real * 16.0), rel=0.05)
