@@ -103,10 +103,19 @@ def _central_differences(cfg, law_name, h=1e-6):
     return model, a, b, c, d
 
 
+FOUR = cditm.Mechanism(kind="custom", taglines=(  # asymmetric, one on a rider block
+    cditm.Tagline(anchor=(1.55, 0.0, 1.25), F_s=30.0, delta=8.0, name="front"),
+    cditm.Tagline(anchor=(0.35, 0.45, 0.40), delta=4.0, name="port"),
+    cditm.Tagline(anchor=(0.35, -0.40, 0.30), delta=4.0, name="starboard"),
+    cditm.Tagline(anchor=(0.70, 0.05, 1.60), F_s=6.0, delta=2.0, attach=0.3, name="top"),
+))
+
+
 @pytest.mark.parametrize("law", LAWS)
-@pytest.mark.parametrize("mechanism", ["cditm", "rbts"])
+@pytest.mark.parametrize("mechanism", ["cditm", "rbts", "four"])
 def test_complex_step_jacobians_match_central_differences(law, mechanism):
-    cfg = Config(theta2z=20.0).replace(mechanism=cditm.load_mechanism(mechanism))
+    mech = FOUR if mechanism == "four" else cditm.load_mechanism(mechanism)
+    cfg = Config(theta2z=20.0).replace(mechanism=mech)
     model, a, b, c, d = _central_differences(cfg, law)
     for mine, theirs in ((model.A, a), (model.B, b), (model.C, c), (model.D, d)):
         tol = 1e-6 * max(1.0, float(np.abs(theirs).max()))

@@ -479,7 +479,7 @@ def _check_kinks(pt: _Point, jac: np.ndarray, fd: list, items: list) -> None:
             bad |= (gap > KINK_REL * (np.abs(x) + np.abs(y))) & (gap > KINK_ABS * scale + 1e-12)
         if np.any(bad):
             what, index = items[col]
-            name = (pt_state_name(pt, index) if what == "x"
+            name = (_state_name(pt, index) if what == "x"
                     else f"ship {('angle', 'rate', 'acceleration')[index[0]]} of "
                          f"{INPUTS[index[1]]}")
             raise ConfigError(
@@ -488,7 +488,7 @@ def _check_kinks(pt: _Point, jac: np.ndarray, fd: list, items: list) -> None:
                 f"zero width or a tagline slack at rest)")
 
 
-def pt_state_name(pt: _Point, index: int) -> str:
+def _state_name(pt: _Point, index: int) -> str:
     """Name of state ``index`` of the operating point's law."""
     names = [*SWING_STATES, *(f"law state {q}" for q in range(pt.x0.size - N_SWING_STATES))]
     return names[index]
