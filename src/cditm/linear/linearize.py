@@ -484,7 +484,8 @@ def _check_kinks(pt: _Point, jac: np.ndarray, fd: list, items: list) -> None:
                          f"{INPUTS[index[1]]}")
             raise ConfigError(
                 f"law={pt.law.name!r} cannot be linearised at rest: its right-hand side has a "
-                f"kink there (one-sided derivatives in {name} differ; e.g. a tension band of "
+                f"kink there (its derivatives in {name} differ between the sides or at the "
+                f"switch itself; e.g. a tension band of "
                 f"zero width or a tagline slack at rest)")
 
 
