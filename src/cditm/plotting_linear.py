@@ -63,7 +63,10 @@ def plot_rao(raos: Sequence[tuple[str, Any]], path: str | Path, title: str = "",
     axes[0, -1].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
     if title:
         fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
+    # fixed margins: tight_layout would lay out the log axes' ticks twice (seconds)
+    width = fig.get_figwidth()
+    fig.subplots_adjust(left=0.9 / width, right=1.0 - 1.9 / width, bottom=0.09, top=0.9,
+                        wspace=0.35, hspace=0.08)
     return save_figure(fig, path, dpi=110, option=option)
 
 
