@@ -95,6 +95,15 @@ def test_rbts_leans_back_at_rest_and_starts_there():
     np.testing.assert_allclose(r["psi_i_inertial"], psi_i, atol=1e-9)
 
 
+@pytest.mark.parametrize("slew", [20.0, -60.0])
+def test_a_leaning_rest_pose_is_at_rest_under_any_slew(slew):
+    """The rest pose is a crane-frame equilibrium: turned by the slew into the inertial start."""
+    r = cditm.simulate(Config(theta1y_amp=0.0, theta2z=slew), law="constant", t_end=5.0,
+                       mechanism="rbts")
+    assert np.ptp(r["psi_i"]) < 1e-9 and np.ptp(r["psi_o"]) < 1e-9
+    np.testing.assert_allclose(r["psi_i"][0], np.degrees(r.statics.rest_pose[0]), atol=1e-9)
+
+
 def test_no_taglines_is_the_free_pendulum():
     a = cditm.simulate(Config(theta1y_amp=6.0), law="damping", mechanism="none")
     b = cditm.simulate(Config(theta1y_amp=6.0), law="none")

@@ -32,7 +32,7 @@ from cditm.core.layout import (
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation, RegularMotion
 from cditm.frames import crane_geometry, rot
-from cditm.kinematics import swing_unit_vector
+from cditm.kinematics import swing_angles, swing_unit_vector
 from cditm.laws import TensionLaw, make_law
 from cditm.mechanism import Mechanism, MechanismGeometry, load_mechanism, resolve
 from cditm.results import OPTIONAL, VARIABLES, SimulationResult, tension_names
@@ -73,11 +73,14 @@ def initial_swing(config: Config, statics: Statics | None) -> np.ndarray:
 
     The rest pose of the statics (plumb below the jib tip when the taglines balance) plus the
     configured ``psi_i0, psi_o0``, rates as configured (default 0: the payload moves with the jib
-    tip; docs/model.md section 6).
+    tip; docs/model.md section 6). The rest pose is found in the crane frame with the ship at
+    rest, so it is turned by the slew about the vertical into the inertial frame.
     """
     swing = np.array([config.rad(n) for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")])
-    if statics is not None:
-        swing[:2] += statics.rest_pose
+    if statics is not None and any(statics.rest_pose):
+        u_crane = swing_unit_vector(*statics.rest_pose)
+        pose = swing_angles(u_crane @ rot("z", config.rad("theta2z")))  # Rz^T u (eq. 2)
+        swing[:2] += pose
     return swing
 
 
