@@ -235,8 +235,8 @@ def test_set_theta1y_amp_changes_the_result(capsys):
 @pytest.mark.parametrize(
     ("argv", "fragments"),
     [
-        (["params", "--set", "L_PD=-1"], ["L_PD=-1", "(0, inf) m"]),
-        (["simulate", "--t-end", "1", "--set", "L_PD=-1"], ["L_PD=-1", "(0, inf) m"]),
+        (["params", "--set", "L_PD=-1"], ["L_PD=-1", "(0, 1000] m"]),
+        (["simulate", "--t-end", "1", "--set", "L_PD=-1"], ["L_PD=-1", "(0, 1000] m"]),
         (["simulate", "--t-end", "1", "--set", "nosuch=1"], ["unknown parameter 'nosuch'"]),
         (["statics", "--set", "LPD=1"], ["did you mean 'L_PD'"]),
         (["params", "--set", "L_PD"], ["NAME=VALUE"]),

@@ -29,10 +29,22 @@ POSITIVE = ("L_PD", "L_O2D", "L_O2E", "L_EF", "L_HM", "L_MN", "m_P", "g", "F1s",
 
 # Documented allowed ranges: name -> (lo, hi, lo_open, hi_open).
 INF = math.inf
-RANGES = {name: (0.0, INF, True, True) for name in (*POSITIVE, "F2s", "F3s")}
-RANGES |= {name: (-INF, INF, True, True) for name in ("Lx", "Ly", "Lz", "dpsi_i0", "dpsi_o0")}
-RANGES |= {name: (0.0, INF, False, True) for name in ("L_O2H", "delta1", "delta2", "delta3",
-                                                       "c_damp", "winch_c")}
+# Physical ranges (config.py): lengths up to 1 km, masses up to 1e7 kg, forces up to 1e9 N.
+RANGES = {name: (0.0, 1000.0, True, False) for name in ("L_PD", "L_O2D", "L_O2E", "L_EF",
+                                                         "L_HM", "L_MN")}
+RANGES |= {name: (0.0, 1e9, True, False) for name in ("F1s", "F2s", "F3s")}
+RANGES |= {name: (-1000.0, 1000.0, False, False) for name in ("Lx", "Ly", "Lz")}
+RANGES |= {name: (-3600.0, 3600.0, False, False) for name in ("dpsi_i0", "dpsi_o0")}
+RANGES |= {name: (0.0, 1e9, False, False) for name in ("delta1", "delta2", "delta3")}
+RANGES |= {
+    "L_O2H": (0.0, 1000.0, False, False), "m_P": (0.0, 1e7, True, False),
+    "g": (1.0, 30.0, False, False), "period": (0.1, 3600.0, False, False),
+    "c_damp": (0.0, 1e6, False, False), "winch_c": (0.0, 1e4, False, False),
+    "winch_r": (0.0, 10.0, True, False), "winch_J": (1e-6, 1e6, False, False),
+    "k_tagline": (1.0, 1e9, False, False), "winch_speed_bw": (0.0, 1e4, True, False),
+    "winch_tension_bw": (0.0, 1e4, True, False), "winch_v_max": (0.0, 100.0, True, False),
+    "winch_tau_max": (0.0, 1e8, True, False),
+}
 RANGES |= {
     "beta1": (0.0, 180.0, False, True), "beta2": (-90.0, 90.0, False, False),
     "theta2y": (0.0, 90.0, False, True), "theta2z": (-180.0, 180.0, False, False),
@@ -161,14 +173,14 @@ def test_replace_rejects_unknown_name_even_with_valid_ones():
 @pytest.mark.parametrize(
     ("name", "value", "shown", "allowed"),
     [
-        ("L_PD", -1.0, "-1", "(0, inf) m"),
-        ("L_PD", 0.0, "0", "(0, inf) m"),
-        ("L_EF", -0.5, "-0.5", "(0, inf) m"),
-        ("m_P", 0.0, "0", "(0, inf) kg"),
-        ("m_P", -25.0, "-25", "(0, inf) kg"),
-        ("period", 0.0, "0", "(0, inf) s"),
-        ("period", -6.0, "-6", "(0, inf) s"),
-        ("g", 0.0, "0", "(0, inf) m/s^2"),
+        ("L_PD", -1.0, "-1", "(0, 1000] m"),
+        ("L_PD", 0.0, "0", "(0, 1000] m"),
+        ("L_EF", -0.5, "-0.5", "(0, 1000] m"),
+        ("m_P", 0.0, "0", "(0, 1e7] kg"),
+        ("m_P", -25.0, "-25", "(0, 1e7] kg"),
+        ("period", 0.0, "0", "[0.1, 3600] s"),
+        ("period", -6.0, "-6", "[0.1, 3600] s"),
+        ("g", 0.0, "0", "[1, 30] m/s^2"),
         ("theta2y", 90.0, "90", "[0, 90) deg"),
         ("theta2y", -1.0, "-1", "[0, 90) deg"),
         ("beta1", -5.0, "-5", "[0, 180) deg"),
@@ -179,20 +191,20 @@ def test_replace_rejects_unknown_name_even_with_valid_ones():
         ("psi_i0", 95.0, "95", "(-90, 90) deg"),
         ("psi_i0", -90.0, "-90", "(-90, 90) deg"),
         ("psi_o0", 81.0, "81", "[-80, 80] deg"),
-        ("F2s", 0.0, "0", "(0, inf) N"),
-        ("delta1", -1.0, "-1", "[0, inf) N"),
-        ("c_damp", -1.0, "-1", "[0, inf) N s/m"),
-        ("L_PD", math.nan, "nan", "(0, inf) m"),
-        ("L_PD", math.inf, "inf", "(0, inf) m"),
-        ("Lz", -math.inf, "-inf", "(-inf, inf) m"),
-        ("dpsi_o0", math.nan, "nan", "(-inf, inf) deg/s"),
+        ("F2s", 0.0, "0", "(0, 1e9] N"),
+        ("delta1", -1.0, "-1", "[0, 1e9] N"),
+        ("c_damp", -1.0, "-1", "[0, 1e6] N s/m"),
+        ("L_PD", math.nan, "nan", "(0, 1000] m"),
+        ("L_PD", math.inf, "inf", "(0, 1000] m"),
+        ("Lz", -math.inf, "-inf", "[-1000, 1000] m"),
+        ("dpsi_o0", math.nan, "nan", "[-3600, 3600] deg/s"),
         ("theta1y_amp", math.nan, "nan", "[-45, 45] deg"),
-        ("L_PD", "1.2", "'1.2'", "(0, inf) m"),
-        ("L_PD", "abc", "'abc'", "(0, inf) m"),
-        ("m_P", None, "None", "(0, inf) kg"),
-        ("m_P", True, "True", "(0, inf) kg"),
+        ("L_PD", "1.2", "'1.2'", "(0, 1000] m"),
+        ("L_PD", "abc", "'abc'", "(0, 1000] m"),
+        ("m_P", None, "None", "(0, 1e7] kg"),
+        ("m_P", True, "True", "(0, 1e7] kg"),
         ("theta2y", [45.0], "[45.0]", "[0, 90) deg"),
-        ("period", complex(6, 0), "(6+0j)", "(0, inf) s"),
+        ("period", complex(6, 0), "(6+0j)", "[0.1, 3600] s"),
     ],
 )
 def test_invalid_value_gives_one_line_naming_parameter_value_and_range(name, value, shown,
@@ -237,14 +249,14 @@ ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True)
 @settings(max_examples=300, deadline=None)
 @given(name=st.sampled_from(POSITIVE), x=ANY_FLOAT)
 def test_positive_parameter_any_float_builds_or_config_error(name, x):
-    valid = math.isfinite(x) and x > 0.0
+    valid = in_range(name, x)
     try:
         c = Config(**{name: x})
     except ConfigError as exc:
         msg = one_line(exc)
         assert not valid, f"{name}={x!r} is valid but was rejected: {msg}"
         assert name in msg
-        assert "(0, inf)" in msg
+        assert "allowed: " in msg
     else:
         assert valid, f"{name}={x!r} should have been rejected"
         assert getattr(c, name) == x
@@ -454,7 +466,7 @@ def test_toml_without_run_section_gives_default_run_settings(tmp_path):
         ("[geometry]\nL_PF = 1.3\n", ["[geometry]", "unknown parameter 'L_PF'",
                                       "did you mean 'L_PD'"]),
         ("nosuch = 1\n", ["unknown parameter 'nosuch'"]),
-        ("[geometry]\nL_PD = -1.3\n", ["L_PD=-1.3", "(0, inf) m"]),
+        ("[geometry]\nL_PD = -1.3\n", ["L_PD=-1.3", "(0, 1000] m"]),
         ("[geometry]\ntheta2y = 90\n", ["theta2y=90", "[0, 90) deg"]),
         ("[geometry]\nL_PD = true\n", ["L_PD=True", "not a number"]),
         ("[geometry]\nL_PD = [1.2]\n", ["L_PD", "not a number"]),

@@ -80,25 +80,50 @@ def _fmt(x: float) -> str:
         return "inf"
     if x == -INF:
         return "-inf"
-    return f"{x:g}"
+    return f"{x:g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
 
 
-def _pos(name: str, default: float, unit: str, section: str, meaning: str) -> ParamSpec:
-    return ParamSpec(name, default, unit, section, meaning, lo=0.0, lo_open=True)
+# Physical ranges. Every parameter has a finite range a real crane (from the 1.2 m lab rig to a
+# heavy-lift vessel) can have, so a typo such as 1e20 is refused before any work, instead of
+# overflowing, dividing by zero or asking for an absurdly small step:
+#   lengths of crane, jibs and cables up to LENGTH_MAX (a 1 km crane has never been built),
+#   the crane base within LENGTH_MAX of the ship origin; payload mass up to MASS_MAX (the
+#   heaviest offshore lifts, 10 000 t); forces up to FORCE_MAX (above the weight of MASS_MAX in
+#   the strongest gravity allowed); g from the Moon's 1.6 to above Jupiter's 24.8 m/s^2; swing
+#   rates within 10 turns a second; winch, rope and control values within a few decades of
+#   any real winch (a drum of r <= 10 m, inertia >= 1e-6 kg m^2, loops <= 1e4 rad/s = 1.6 kHz).
+LENGTH_MAX = 1000.0  # m
+MASS_MAX = 1e7  # kg
+FORCE_MAX = 1e9  # N
+RATE_MAX = 3600.0  # deg/s
+
+
+def _pos(name: str, default: float, unit: str, section: str, meaning: str,
+         hi: float = INF) -> ParamSpec:
+    return ParamSpec(name, default, unit, section, meaning, lo=0.0, lo_open=True, hi=hi)
+
+
+def _length(name: str, default: float, meaning: str) -> ParamSpec:
+    return _pos(name, default, "m", "geometry", meaning, hi=LENGTH_MAX)
+
+
+def _offset(name: str, default: float, meaning: str) -> ParamSpec:
+    return ParamSpec(name, default, "m", "geometry", meaning, lo=-LENGTH_MAX, hi=LENGTH_MAX)
 
 
 PARAMS: tuple[ParamSpec, ...] = (
     # geometry of crane and CDITM (Table 1, Fig. 2)
-    _pos("L_PD", 1.20, "m", "geometry", "hoist cable length, jib tip D to payload P"),
-    _pos("L_O2D", 1.20, "m", "geometry", "O2 to hoist sheave D along the jib (model.md: = L_O2E)"),
-    _pos("L_O2E", 1.20, "m", "geometry", "crane base O2 to knuckle jib I root E along the jib"),
-    _pos("L_EF", 0.50, "m", "geometry", "length of anti-swing knuckle jib I (E to F)"),
-    ParamSpec("L_O2H", 0.32, "m", "geometry", "crane base O2 to knuckle jib II/III root H", lo=0.0),
-    _pos("L_HM", 0.25, "m", "geometry", "lateral offset H to M (and H to R)"),
-    _pos("L_MN", 0.75, "m", "geometry", "length of anti-swing knuckle jib II (M to N), = III"),
-    ParamSpec("Lx", 0.0, "m", "geometry", "crane base O2 in the ship frame, x1"),
-    ParamSpec("Ly", 0.0, "m", "geometry", "crane base O2 in the ship frame, y1"),
-    ParamSpec("Lz", 0.42, "m", "geometry", "crane base O2 in the ship frame, z1"),
+    _length("L_PD", 1.20, "hoist cable length, jib tip D to payload P"),
+    _length("L_O2D", 1.20, "O2 to hoist sheave D along the jib (model.md: = L_O2E)"),
+    _length("L_O2E", 1.20, "crane base O2 to knuckle jib I root E along the jib"),
+    _length("L_EF", 0.50, "length of anti-swing knuckle jib I (E to F)"),
+    ParamSpec("L_O2H", 0.32, "m", "geometry", "crane base O2 to knuckle jib II/III root H",
+              lo=0.0, hi=LENGTH_MAX),
+    _length("L_HM", 0.25, "lateral offset H to M (and H to R)"),
+    _length("L_MN", 0.75, "length of anti-swing knuckle jib II (M to N), = III"),
+    _offset("Lx", 0.0, "crane base O2 in the ship frame, x1"),
+    _offset("Ly", 0.0, "crane base O2 in the ship frame, y1"),
+    _offset("Lz", 0.42, "crane base O2 in the ship frame, z1"),
     ParamSpec("beta1", 0.0, "deg", "geometry", "knuckle jib I angle, turned down from the jib axis",
               lo=0.0, hi=180.0, hi_open=True),
     ParamSpec("beta2", 10.0, "deg", "geometry",
@@ -108,55 +133,67 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec("theta2z", 0.0, "deg", "geometry", "slew angle of the crane about the deck",
               lo=-180.0, hi=180.0),
     # payload
-    _pos("m_P", 25.0, "kg", "payload", "payload mass (hook lumped in)"),
-    _pos("g", 9.8, "m/s^2", "payload", "gravitational acceleration"),
+    _pos("m_P", 25.0, "kg", "payload", "payload mass (hook lumped in)", hi=MASS_MAX),
+    ParamSpec("g", 9.8, "m/s^2", "payload",
+              "gravitational acceleration (the Moon 1.6 to beyond Jupiter 24.8)", lo=1.0, hi=30.0),
     # tagline tension (eq. 24)
-    _pos("F1s", 40.0, "N", "tension", "static pre-tension of tagline I"),
+    _pos("F1s", 40.0, "N", "tension", "static pre-tension of tagline I", hi=FORCE_MAX),
     ParamSpec("F2s", None, "N", "tension",
               "static pre-tension of tagline II (derived from statics unless set)",
-              lo=0.0, lo_open=True),
+              lo=0.0, lo_open=True, hi=FORCE_MAX),
     ParamSpec("F3s", None, "N", "tension",
               "static pre-tension of tagline III (derived from statics unless set)",
-              lo=0.0, lo_open=True),
-    ParamSpec("delta1", 11.0, "N", "tension", "tension threshold (half band) of tagline I", lo=0.0),
+              lo=0.0, lo_open=True, hi=FORCE_MAX),
+    ParamSpec("delta1", 11.0, "N", "tension", "tension threshold (half band) of tagline I",
+              lo=0.0, hi=FORCE_MAX),
     ParamSpec("delta2", None, "N", "tension",
-              "tension threshold of tagline II (delta1 * F2s / F1s unless set)", lo=0.0),
+              "tension threshold of tagline II (delta1 * F2s / F1s unless set)",
+              lo=0.0, hi=FORCE_MAX),
     ParamSpec("delta3", None, "N", "tension",
-              "tension threshold of tagline III (delta1 * F3s / F1s unless set)", lo=0.0),
+              "tension threshold of tagline III (delta1 * F3s / F1s unless set)",
+              lo=0.0, hi=FORCE_MAX),
     ParamSpec("c_damp", 2000.0, "N s/m", "tension",
-              "damping gain of the eq. 24 law, all three taglines", lo=0.0),
+              "damping gain of the eq. 24 law, all three taglines", lo=0.0, hi=1e6),
     # winch-driven taglines (eqs. 22-23; laws winch, winch-deadband, winch-tracking). Not in
     # the paper: assumed values for the lab rig (1.2 m jib, 25 kg payload, 8-51 N tensions),
     # the same winch and rope on all three taglines (README, "Winch-driven taglines").
     _pos("winch_r", 0.05, "m", "winch",
-         "winch drum radius r (eq. 22; assumed: 0.1 m drum, 2.55 N m at 51 N)"),
-    _pos("winch_J", 2e-3, "kg m^2", "winch",
-         "winch inertia J at the drum (eq. 22; assumed: drum + hydraulic motor rotor)"),
+         "winch drum radius r (eq. 22; assumed: 0.1 m drum, 2.55 N m at 51 N)", hi=10.0),
+    ParamSpec("winch_J", 2e-3, "kg m^2", "winch",
+              "winch inertia J at the drum (eq. 22; assumed: drum + hydraulic motor rotor)",
+              lo=1e-6, hi=1e6),
     ParamSpec("winch_c", 0.01, "N m s/rad", "winch",
-              "winch viscous friction c (eq. 22; assumed: 0.1 N m at 10 rad/s)", lo=0.0),
-    _pos("k_tagline", 1e4, "N/m", "winch",
-         "tagline stiffness k (eq. 23; assumed: rope + load cell + knuckle jib, 4 mm at 40 N)"),
+              "winch viscous friction c (eq. 22; assumed: 0.1 N m at 10 rad/s)",
+              lo=0.0, hi=1e4),
+    ParamSpec("k_tagline", 1e4, "N/m", "winch",
+              "tagline stiffness k (eq. 23; assumed: rope + load cell + knuckle jib, 4 mm at "
+              "40 N)", lo=1.0, hi=1e9),
     _pos("winch_speed_bw", 60.0, "rad/s", "winch",
-         "speed-loop bandwidth of valve + motor (assumed: about 10 Hz, 17 ms lag)"),
+         "speed-loop bandwidth of valve + motor (assumed: about 10 Hz, 17 ms lag)", hi=1e4),
     _pos("winch_tension_bw", 15.0, "rad/s", "winch",
-         "tension-loop bandwidth (assumed: winch_speed_bw / 4, a critically damped cascade)"),
+         "tension-loop bandwidth (assumed: winch_speed_bw / 4, a critically damped cascade)",
+         hi=1e4),
     _pos("winch_v_max", 0.5, "m/s", "winch",
-         "valve line-speed limit r |q'| (assumed: 10 rad/s at r = 0.05 m)"),
+         "valve line-speed limit r |q'| (assumed: 10 rad/s at r = 0.05 m)", hi=100.0),
     _pos("winch_tau_max", 5.0, "N m", "winch",
-         "winch torque limit (assumed: 100 N line pull at r = 0.05 m, 2x the 51 N band top)"),
+         "winch torque limit (assumed: 100 N line pull at r = 0.05 m, 2x the 51 N band top)",
+         hi=1e8),
     # regular ship motion (Table 1: theta1y = 6 sin(pi t / 3))
     ParamSpec("theta1x_amp", 0.0, "deg", "ship", "ship pitch amplitude (about x1)",
               lo=-45.0, hi=45.0),
     ParamSpec("theta1y_amp", 6.0, "deg", "ship", "ship roll amplitude (about y1)",
               lo=-45.0, hi=45.0),
-    _pos("period", 6.0, "s", "ship", "period of the regular ship motion"),
+    ParamSpec("period", 6.0, "s", "ship", "period of the regular ship motion",
+              lo=0.1, hi=3600.0),
     # initial inertial swing (model.md section 6)
     ParamSpec("psi_i0", 0.0, "deg", "initial", "initial inertial in-plane swing",
               lo=-90.0, hi=90.0, lo_open=True, hi_open=True),
     ParamSpec("psi_o0", 0.0, "deg", "initial", "initial inertial out-of-plane swing",
               lo=-80.0, hi=80.0),
-    ParamSpec("dpsi_i0", 0.0, "deg/s", "initial", "initial inertial in-plane swing rate"),
-    ParamSpec("dpsi_o0", 0.0, "deg/s", "initial", "initial inertial out-of-plane swing rate"),
+    ParamSpec("dpsi_i0", 0.0, "deg/s", "initial", "initial inertial in-plane swing rate",
+              lo=-RATE_MAX, hi=RATE_MAX),
+    ParamSpec("dpsi_o0", 0.0, "deg/s", "initial", "initial inertial out-of-plane swing rate",
+              lo=-RATE_MAX, hi=RATE_MAX),
 )
 
 SPECS: dict[str, ParamSpec] = {p.name: p for p in PARAMS}
