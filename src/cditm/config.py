@@ -353,16 +353,15 @@ def _section_values(data: dict[str, Any], path: str) -> dict[str, Any]:
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:
-    """Read a TOML file; malformed TOML raises :class:`ConfigError` saying where."""
+    """Read a TOML file; malformed TOML raises :class:`ConfigError` saying where.
+
+    Only a regular file of at most :data:`cditm.fileinput.MAX_TOML_BYTES` is read (not a
+    device, FIFO or huge file).
+    """
+    from cditm.fileinput import MAX_TOML_BYTES, read_bounded_text
+
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"cannot read config file {path}: {exc.strerror}") from None
-    except UnicodeDecodeError as exc:
-        raise ConfigError(
-            f"config file {path} is not UTF-8 text (byte {exc.start}: {exc.reason})"
-        ) from None
+    text = read_bounded_text(path, "config file", MAX_TOML_BYTES)
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
