@@ -21,3 +21,11 @@ class StaticsError(ConfigError):
 
 class SimulationError(CditmError, RuntimeError):
     """A simulation could not be carried out."""
+
+
+class Terminated(BaseException):
+    """The process received SIGTERM (raised by the ``cditm`` command so cleanup runs).
+
+    A ``BaseException``, like ``KeyboardInterrupt``: nothing that handles errors catches it,
+    while ``finally`` blocks and :func:`cditm.output.atomic_path` remove partial files.
+    """

@@ -5,6 +5,13 @@ target (:func:`atomic_path`), so an interrupted run never leaves a half-written 
 Supported formats: NetCDF (``.nc``, via xarray's SciPy backend, NetCDF-3 64-bit) and CSV
 (``.csv``: ``#`` header lines with version, units and configuration, then a header row whose
 first column is ``t``).
+
+Before any work, the commands check every output path (:func:`check_output_path`: extension,
+folder, that the folder can really be written) and that no output is also an input
+(:func:`check_distinct`). Temporary files are named ``.cditm-XXXXXXXX.part`` (short, whatever
+the target's name); one a killed process left behind is removed the next time cditm writes
+into that folder, once it is older than :data:`STALE_AGE_S`. Overwriting a file keeps its
+permission bits; a new file gets the usual ``0666 & ~umask``.
 """
 
 from __future__ import annotations
@@ -12,8 +19,12 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
+import shutil
+import stat
 import tempfile
-from collections.abc import Iterator
+import time
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -23,10 +34,30 @@ from cditm.errors import ConfigError
 
 OUTPUT_FORMATS = (".nc", ".csv")
 
+TEMP_PREFIX = ".cditm-"
+TEMP_SUFFIX = ".part"
+#: A temporary file (or folder) of cditm's older than this [s] is a leftover of a killed run.
+STALE_AGE_S = 3600.0
+_TEMP_NAME = re.compile(r"\.cditm-[A-Za-z0-9_]{6,16}\.part")
+
+
+def is_temp_name(name: str) -> bool:
+    """Whether ``name`` is one of cditm's temporary file or folder names."""
+    return _TEMP_NAME.fullmatch(name) is not None
+
+
+def _folder_of(path: Path) -> Path:
+    return path.parent if str(path.parent) else Path(".")
+
 
 def check_output_path(path: str | Path, allowed: tuple[str, ...] = OUTPUT_FORMATS,
                       option: str = "--out") -> Path:
-    """Validate the extension and folder of an output path before any work is done."""
+    """Validate the extension and folder of an output path before any work is done.
+
+    Besides the extension and that the folder exists, the folder must really take a new file
+    (a file is created there and removed: permissions, a read-only file system), and an
+    existing target must be a regular file this user may write.
+    """
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in allowed:
@@ -36,26 +67,165 @@ def check_output_path(path: str | Path, allowed: tuple[str, ...] = OUTPUT_FORMAT
         )
     if path.is_dir():
         raise ConfigError(f"{option} {str(path)!r} is a folder, not a file")
-    folder = path.parent if str(path.parent) else Path(".")
+    folder = _folder_of(path)
     if not folder.is_dir():
         raise ConfigError(f"{option} {str(path)!r}: folder {str(folder)!r} does not exist")
+    if path.exists():
+        if not path.is_file():
+            raise ConfigError(f"{option} {str(path)!r} exists and is not a regular file")
+        if not os.access(path, os.W_OK):
+            raise ConfigError(f"{option} {str(path)!r} exists and is read-only; allowed: a "
+                              "file you may write")
+    check_writable_folder(folder, option, path)
     return path
+
+
+def check_writable_folder(folder: str | Path, option: str, shown: str | Path | None = None,
+                          ) -> Path:
+    """Make sure a file can be created in ``folder`` (by creating one and removing it)."""
+    folder = Path(folder)
+    shown = folder if shown is None else shown
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=folder)
+    except OSError as exc:
+        raise ConfigError(f"{option} {str(shown)!r}: cannot write in folder {str(folder)!r}: "
+                          f"{exc.strerror or exc}") from None
+    os.close(fd)
+    os.unlink(tmp)
+    return folder
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one does not exist (yet): compare where they would be
+        return a.resolve() == b.resolve()
+
+
+def check_distinct(outputs: Iterable[tuple[str, str | Path]],
+                   inputs: Iterable[tuple[str, str | Path | None]] = ()) -> None:
+    """Refuse an output that is also an input, or two outputs that are one file.
+
+    ``outputs`` and ``inputs`` are ``(option, path)`` pairs (``None`` paths are skipped);
+    paths are compared by inode when both exist, otherwise by their resolved form.
+    """
+    outs = [(opt, Path(p)) for opt, p in outputs]
+    ins = [(opt, Path(p)) for opt, p in inputs if p is not None]
+    for opt, out in outs:
+        for in_opt, inp in ins:
+            if _same_file(out, inp):
+                raise ConfigError(f"{opt} {str(out)!r} is also the input {in_opt} "
+                                  f"{str(inp)!r}; write the output to another file")
+    for i, (opt, out) in enumerate(outs):
+        for opt2, out2 in outs[:i]:
+            if _same_file(out, out2):
+                raise ConfigError(f"{opt} {str(out)!r} and {opt2} {str(out2)!r} are the same "
+                                  "file; give each output its own file")
+
+
+def remove_stale_temps(folder: str | Path, max_age_s: float = STALE_AGE_S) -> list[str]:
+    """Remove cditm's temporary files and folders in ``folder`` older than ``max_age_s``.
+
+    Only names of cditm's pattern (``.cditm-XXXXXXXX.part``), owned by this user: what a run
+    killed while it wrote (SIGKILL, power loss) left behind. Returns the names removed.
+    """
+    removed: list[str] = []
+    now = time.time()
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return removed
+    uid = os.getuid() if hasattr(os, "getuid") else None
+    for entry in entries:
+        if not is_temp_name(entry.name):
+            continue
+        try:
+            info = entry.stat(follow_symlinks=False)
+            if (uid is not None and info.st_uid != uid) or now - info.st_mtime <= max_age_s:
+                continue
+            if stat.S_ISDIR(info.st_mode):
+                shutil.rmtree(entry.path)
+            elif stat.S_ISREG(info.st_mode):
+                os.unlink(entry.path)
+            else:
+                continue
+        except OSError:
+            continue
+        removed.append(entry.name)
+    return removed
+
+
+def _new_mode(path: Path) -> int:
+    """Permission bits for ``path``: an existing file's own, else ``0666 & ~umask``."""
+    try:
+        info = os.stat(path)
+    except OSError:
+        return 0o666 & ~_umask()
+    return stat.S_IMODE(info.st_mode) if stat.S_ISREG(info.st_mode) else 0o666 & ~_umask()
+
+
+def _named_error(exc: OSError, tmp: Path, path: Path) -> OSError:
+    """``exc`` naming the user's ``path`` instead of a temporary file (or no file)."""
+    if exc.filename is None or Path(exc.filename) == tmp:
+        return OSError(exc.errno, exc.strerror or str(exc), str(path))
+    return exc
 
 
 @contextlib.contextmanager
 def atomic_path(path: str | Path) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; rename it onto ``path`` on success."""
+    """Yield a temporary path beside ``path``; rename it onto ``path`` on success.
+
+    The temporary name is ``.cditm-XXXXXXXX.part`` in the target's folder (short: a target
+    name of any legal length works); on any error, interrupt or termination it is removed.
+    Errors name ``path``, never the temporary file.
+    """
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent or ".")
+    folder = _folder_of(path)
+    remove_stale_temps(folder)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=folder)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
     os.close(fd)
     tmp_path = Path(tmp)
     try:
         yield tmp_path
-        os.chmod(tmp_path, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
+        os.chmod(tmp_path, _new_mode(path))  # mkstemp makes 0600
         os.replace(tmp_path, path)
+    except OSError as exc:
+        tmp_path.unlink(missing_ok=True)
+        named = _named_error(exc, tmp_path, path)
+        if named is exc:
+            raise
+        raise named from None
     except BaseException:
         tmp_path.unlink(missing_ok=True)
         raise
+
+
+@contextlib.contextmanager
+def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
+    """Yield a staging folder inside ``folder``; on success move its files into ``folder``.
+
+    For a set of files that belong together (a report and its figures): until every one is
+    written, nothing in ``folder`` changes; on an error or interrupt the staging folder is
+    removed and ``folder`` is left as it was. Each file is then renamed into place (keeping
+    the mode of a file it replaces).
+    """
+    folder = Path(folder)
+    remove_stale_temps(folder)
+    try:
+        stage = Path(tempfile.mkdtemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=folder))
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror or str(exc), str(folder)) from None
+    try:
+        yield stage
+        for item in sorted(stage.iterdir()):
+            target = folder / item.name
+            os.chmod(item, _new_mode(target))
+            os.replace(item, target)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
 
 
 def _umask() -> int:

@@ -2,7 +2,8 @@
 compare | validate``. Only wires the library together.
 
 Every error the program raises on purpose is printed as one line, ``cditm: error: ...``, with
-exit code 2; a simulation that stops early exits with 3 after writing what it computed. Each
+exit code 2; a simulation that stops early exits with 3 after writing what it computed; Ctrl-C
+exits with 130 and SIGTERM with 143, after removing any partial file. Each
 module of this package adds its sub-commands (``register``) and maps them to functions
 (``COMMANDS``): :mod:`~cditm.cli.run` (one configuration), :mod:`~cditm.cli.design` (sizing),
 :mod:`~cditm.cli.studies` (sweeps, the paper, comparisons, validation).
@@ -11,19 +12,29 @@ module of this package adds its sub-commands (``register``) and maps them to fun
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
 
 from cditm import __version__
 from cditm.cli import design, run, studies
-from cditm.cli.common import EXIT_ERROR, EXIT_STOPPED, Parser
-from cditm.errors import CditmError
+from cditm.cli.common import (
+    EXIT_ERROR,
+    EXIT_INTERRUPTED,
+    EXIT_STOPPED,
+    EXIT_TERMINATED,
+    Parser,
+)
+from cditm.errors import CditmError, Terminated
 
 MODULES = (run, design, studies)
 COMMANDS = {name: fn for m in MODULES for name, fn in m.COMMANDS.items()}
 
-__all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_STOPPED", "build_parser", "main"]
+__all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_STOPPED", "EXIT_TERMINATED",
+           "build_parser", "main"]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -37,17 +48,48 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+@contextlib.contextmanager
+def _sigterm_raises() -> Iterator[None]:
+    """While in the block, SIGTERM raises :class:`~cditm.errors.Terminated` (main thread).
+
+    So a terminated command unwinds like an interrupted one: partial files are removed.
+    A second SIGTERM during that clean-up ends the process at once.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum: int, frame: object) -> None:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        raise Terminated(signum)
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``cditm`` console script."""
+    with _sigterm_raises():
+        try:
+            return _run(argv)
+        except KeyboardInterrupt:
+            print("cditm: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        except Terminated:
+            print("cditm: terminated", file=sys.stderr)
+            return EXIT_TERMINATED
+
+
+def _run(argv: Sequence[str] | None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return COMMANDS[args.command](args)
     except CditmError as exc:
         print(f"cditm: error: {exc}", file=sys.stderr)
         return EXIT_ERROR
-    except KeyboardInterrupt:
-        print("cditm: interrupted", file=sys.stderr)
-        return 130
     except BrokenPipeError:  # e.g. `cditm params | head`
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())

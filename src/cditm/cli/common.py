@@ -8,8 +8,11 @@ from typing import Any, NoReturn
 
 from cditm.config import Config, load_toml, parse_assignment
 
+EXIT_OK = 0
 EXIT_ERROR = 2
 EXIT_STOPPED = 3
+EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
 
 
 class Parser(argparse.ArgumentParser):
@@ -33,6 +36,14 @@ def add_batch_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler address (runs there)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar (default: when stderr is a terminal)")
+
+
+def input_files(args: argparse.Namespace) -> list[tuple[str, str | None]]:
+    """``(option, path)`` of every input file the command was given (for
+    :func:`cditm.output.check_distinct`: no output may be one of them)."""
+    options = (("config", "--config"), ("motion", "--motion"), ("rao", "--rao"),
+               ("measured", "--measured"))
+    return [(opt, getattr(args, attr, None)) for attr, opt in options]
 
 
 def load_config(args: argparse.Namespace) -> Config:

@@ -11,6 +11,7 @@ from cditm import __version__
 from cditm.cli.common import (
     EXIT_STOPPED,
     add_config_options,
+    input_files,
     load_config,
     num,
     print_json,
@@ -145,7 +146,7 @@ def _format_summary(s: dict[str, Any], t_end: float) -> str:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from cditm.output import check_output_path, write_dataset
+    from cditm.output import check_distinct, check_output_path, write_dataset
     from cditm.simulate import simulate
 
     config = load_config(args)
@@ -158,6 +159,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from cditm.plotting import check_figure_path
 
         check_figure_path(args.plot)
+    check_distinct([*(("--out", p) for p in outs), *([("--plot", args.plot)] if args.plot
+                                                       else [])], input_files(args))
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result = simulate(

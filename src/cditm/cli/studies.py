@@ -7,9 +7,11 @@ import sys
 from typing import Any
 
 from cditm.cli.common import (
+    EXIT_INTERRUPTED,
     EXIT_STOPPED,
     add_batch_options,
     add_config_options,
+    input_files,
     load_config,
     print_json,
 )
@@ -78,9 +80,17 @@ def _laws_list(text: str) -> list[str]:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    from cditm.batch import STATUS_NOT_RUN
     from cditm.config import parse_assignment
     from cditm.errors import ConfigError
-    from cditm.studies.sweep import parse_sweep, prepare_out_dir, run_sweep, write_sweep
+    from cditm.output import check_distinct
+    from cditm.studies.sweep import (
+        parse_sweep,
+        prepare_out_dir,
+        run_sweep,
+        sweep_files,
+        write_sweep,
+    )
 
     values = parse_sweep(args.specs)
     fixed = {parse_assignment(text)[0] for text in args.overrides}
@@ -94,15 +104,27 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if laws and args.law:
         raise ConfigError("give either --law or --laws, not both")
     out_dir = prepare_out_dir(args.out_dir)
+    complete_files = sweep_files(out_dir, list(values))
+    check_distinct([("--out-dir", p) for p in
+                    [*complete_files, *sweep_files(out_dir, list(values), partial=True)]],
+                   input_files(args))
     ds = run_sweep(values, config, laws=laws, law=run.law, t_end=run.t_end,
                    workers=args.workers, client=args.scheduler, progress=args.progress,
                    window_start=run.window_start, sample_dt=run.sample_dt, dt=run.dt,
                    method=run.method, excitation=excitation_from_args(args))
-    header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
-                                      plot=not args.no_plot)
     status = ds["status"].values
+    interrupted = bool(ds.attrs.get("interrupted"))
+    not_run = int((status == STATUS_NOT_RUN).sum())
+    kept = f"{', '.join(p.name for p in complete_files)} in {out_dir} were left as they were"
+    if interrupted and not_run == status.size:
+        print(f"cditm: warning: interrupted before any case finished: nothing written; {kept}",
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
+    header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
+                                      plot=not args.no_plot, partial=interrupted)
     if args.json:
-        print_json({"header": header, "rows": rows, "files": files})
+        print_json({"header": header, "rows": rows, "files": files,
+                    "interrupted": interrupted})
     else:
         print(f"cditm sweep: {len(rows)} cases ({', '.join(values)}), law(s) "
               f"{ds.attrs['laws']}, {run.t_end:g} s each, {ds.attrs['wall_time_s']:.2f} s wall")
@@ -112,11 +134,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         for r in rows:
             print("  ".join(f"{_cell(r[header.index(c)]):>12}" for c in cols))
         print(f"wrote {', '.join(files)}")
-    if ds.attrs.get("interrupted"):
-        not_run = int((status == -2).sum())
-        print(f"cditm: warning: interrupted: {not_run} of {status.size} case(s) not run; the "
-              f"files hold the {status.size - not_run} that finished", file=sys.stderr)
-        return EXIT_STOPPED
+    if interrupted:
+        print(f"cditm: warning: interrupted: {not_run} of {status.size} case(s) not run; "
+              f"{' and '.join(files)} hold the {status.size - not_run} that finished "
+              f"(status -2: not run); {kept}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     bad = int((status != 0).sum())
     if bad:
         print(f"cditm: warning: {bad} case(s) did not finish; see 'message'", file=sys.stderr)
@@ -136,7 +158,12 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
     prepare_out_dir(args.out, "--out")
     started = time.perf_counter()
-    run, info = write_paper_report(args.out, workers=args.workers)
+    try:
+        run, info = write_paper_report(args.out, workers=args.workers)
+    except KeyboardInterrupt:
+        print(f"cditm: warning: interrupted before the report was complete; {args.out} was "
+              "left as it was", file=sys.stderr)
+        raise
     verdicts = run.verdicts()
     if args.json:
         print_json({"verdicts": verdicts, "stats": run.stats, **info})
@@ -150,16 +177,20 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
+    from cditm.output import check_distinct
     from cditm.studies.compare import compare
 
     config = load_config(args)
     run = load_run_settings(args.config).updated(t_end=args.t_end)
     laws = _laws_list(args.laws)
+    figures = []
     for opt in ("plot", "plot_reduction"):
         if getattr(args, opt):
             from cditm.plotting import check_figure_path
 
-            check_figure_path(getattr(args, opt), f"--{opt.replace('_', '-')}")
+            option = f"--{opt.replace('_', '-')}"
+            figures.append((option, check_figure_path(getattr(args, opt), option)))
+    check_distinct(figures, input_files(args))
     comp, rows = compare(config, laws, excitation=excitation_from_args(args), t_end=run.t_end,
                          window_start=run.window_start)
     if args.plot:
@@ -188,6 +219,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    from cditm.output import check_distinct
     from cditm.simulate import simulate
     from cditm.studies.rigdata import read_measured_csv
     from cditm.studies.validate import validate
@@ -197,6 +229,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
         from cditm.plotting import check_figure_path
 
         check_figure_path(args.plot)
+        check_distinct([("--plot", args.plot)], input_files(args))
     measured = read_measured_csv(args.measured)
     run = load_run_settings(args.config).updated(law=args.law, window_start=args.window_start)
     t_end = float(measured["t"][-1])

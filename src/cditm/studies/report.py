@@ -423,25 +423,31 @@ def markdown_to_html(md: str, folder: Path, title: str) -> str:
 def write_paper_report(out_dir: str | Path, workers: int | None = None,
                        progress: bool | None = None,
                        sea_factory: Any = None) -> tuple[P.PaperRun, dict[str, Any]]:
-    """Run the paper's studies and write figures, ``report.md`` and ``report.html``."""
+    """Run the paper's studies and write figures, ``report.md`` and ``report.html``.
+
+    Nothing in ``out_dir`` changes until every file is written: they go to a staging folder
+    inside it first and are then moved into place, so an error or Ctrl-C (during the 359 runs
+    or while writing) leaves an earlier report as it was.
+    """
     import os
 
-    from cditm.output import write_text
+    from cditm.output import atomic_folder_files, write_text
 
     started = time.perf_counter()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     run = P.run_paper(workers=workers, progress=progress, sea_factory=sea_factory)
     t_sim = time.perf_counter() - started
-    figures = write_figures(run, out_dir)
-    t_fig = time.perf_counter() - started - t_sim
-    timing = {"simulation_s": t_sim, "figures_s": t_fig,
-              "total_s": time.perf_counter() - started,
-              "workers": workers or os.cpu_count() or 1}
-    md = render_markdown(run, figures, timing)
-    write_text(out_dir / "report.md", md)
-    write_text(out_dir / "report.html",
-               markdown_to_html(md, out_dir, TITLE))
+    with atomic_folder_files(out_dir) as stage:
+        figures = write_figures(run, stage)
+        t_fig = time.perf_counter() - started - t_sim
+        timing = {"simulation_s": t_sim, "figures_s": t_fig,
+                  "total_s": time.perf_counter() - started,
+                  "workers": workers or os.cpu_count() or 1}
+        md = render_markdown(run, figures, timing)
+        write_text(stage / "report.md", md)
+        write_text(stage / "report.html",
+                   markdown_to_html(md, stage, TITLE))
     info = {"out_dir": str(out_dir), "figures": sorted(figures.values()), **timing,
             "report": [str(out_dir / "report.md"), str(out_dir / "report.html")]}
     return run, info

@@ -23,6 +23,8 @@ from cditm.errors import ConfigError
 from cditm.excitation import Excitation
 
 MAX_VALUES = 10_000
+#: Names of the files of an interrupted sweep (the finished cases), beside the complete ones.
+PARTIAL_STEM = "sweep.partial"
 
 
 def _number(name: str, text: str) -> float:
@@ -145,34 +147,64 @@ def sweep_lines(ds: Any, x_name: str) -> tuple[np.ndarray, list[tuple[str, dict[
 
 
 def prepare_out_dir(path: str | Path, option: str = "--out-dir") -> Path:
-    """The output folder, created if missing (its parent must exist); one-line errors."""
+    """The output folder, created if missing (its parent must exist); one-line errors.
+
+    The folder must take new files (checked by writing one), before any work is done.
+    """
+    from cditm.output import check_writable_folder
+
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise ConfigError(f"{option} {str(path)!r} exists and is not a folder")
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise ConfigError(f"{option} {str(path)!r}: folder {str(parent)!r} does not exist")
-    path.mkdir(exist_ok=True)
+    try:
+        path.mkdir(exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"{option} {str(path)!r}: cannot create the folder: "
+                          f"{exc.strerror or exc}") from None
+    check_writable_folder(path, option)
     return path
 
 
+def sweep_files(out_dir: Path, names: Sequence[str], partial: bool = False) -> list[Path]:
+    """The files a sweep of parameters ``names`` writes into ``out_dir``.
+
+    A complete sweep: ``sweep.csv``, ``sweep.nc`` and ``sweep_NAME.png`` per parameter; an
+    interrupted one only ``sweep.partial.csv`` and ``sweep.partial.nc`` (no figures), so it
+    never replaces the files of a complete sweep.
+    """
+    stem = PARTIAL_STEM if partial else "sweep"
+    files = [out_dir / f"{stem}.csv", out_dir / f"{stem}.nc"]
+    if not partial:
+        files += [out_dir / f"sweep_{name}.png" for name in names]
+    return files
+
+
 def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir: Path,
-                t_end: float, plot: bool = True) -> tuple[list[str], list[list[Any]], list[str]]:
+                t_end: float, plot: bool = True, partial: bool = False,
+                ) -> tuple[list[str], list[list[Any]], list[str]]:
     """Write ``sweep.csv``, ``sweep.nc`` and one figure per swept parameter into ``out_dir``.
 
+    ``partial`` (an interrupted batch): write ``sweep.partial.csv`` and ``sweep.partial.nc``
+    instead, and no figures, leaving the files of an earlier complete sweep as they are.
     Returns the table header, its rows and the files written.
     """
     from cditm import __version__
     from cditm.output import write_netcdf, write_table_csv
 
+    csv_path, nc_path = sweep_files(out_dir, list(values), partial)[:2]
     header, rows = metrics_table(ds)
-    write_table_csv(out_dir / "sweep.csv", header, rows,
+    write_table_csv(csv_path, header, rows,
                     {"cditm_version": __version__, "swept": ds.attrs["swept"],
                      "laws": ds.attrs["laws"], "t_end_s": t_end,
-                     "base_config": json.dumps(config.as_dict())})
-    write_netcdf(ds, out_dir / "sweep.nc")
-    files = [str(out_dir / "sweep.csv"), str(out_dir / "sweep.nc")]
-    if plot:
+                     "base_config": json.dumps(config.as_dict()),
+                     **({"interrupted": "yes: cases with status -2 were not run"}
+                        if partial else {})})
+    write_netcdf(ds, nc_path)
+    files = [str(csv_path), str(nc_path)]
+    if plot and not partial:
         from cditm.plotting_studies import plot_sweep
 
         for name in values:

@@ -1,0 +1,166 @@
+"""Long batches lose nothing: an interrupted sweep never replaces a complete one, an
+interrupted or failed paper report leaves the old report folder as it was."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import cditm.batch
+from cditm.cli import main
+
+SWEEP = ["sweep", "F1s=30,40,50", "--t-end", "1", "--workers", "1"]
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+@pytest.fixture(scope="module")
+def complete_sweep(tmp_path_factory):
+    """A folder holding a complete sweep (tables and figures)."""
+    out = tmp_path_factory.mktemp("complete") / "sweep"
+    assert main([*SWEEP, "--out-dir", str(out)]) == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["sweep.csv", "sweep.nc", "sweep_F1s.png"]
+    return out
+
+
+def interrupt_after(monkeypatch, finished: int) -> None:
+    """Make the batch see Ctrl-C once ``finished`` cases have run (one worker)."""
+    real = cditm.batch.run_case
+    calls = {"n": 0}
+
+    def run_case(*args, **kwargs):
+        if calls["n"] >= finished:
+            raise KeyboardInterrupt
+        calls["n"] += 1
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(cditm.batch, "run_case", run_case)
+
+
+def copy_folder(src: Path, dst: Path) -> Path:
+    dst.mkdir()
+    for p in src.iterdir():
+        (dst / p.name).write_bytes(p.read_bytes())
+    return dst
+
+
+def test_an_interrupted_sweep_writes_partial_files_beside_the_complete_ones(
+        capsys, tmp_path, monkeypatch, complete_sweep):
+    out = copy_folder(complete_sweep, tmp_path / "sweep")
+    before = snapshot(out)
+    interrupt_after(monkeypatch, 1)
+    rc, stdout, err = run(capsys, *SWEEP, "--out-dir", str(out), "--json")
+    assert rc == 130, err
+    assert "Traceback" not in err
+    assert "interrupted: 2 of 3 case(s) not run" in err and "left as they were" in err
+    after = snapshot(out)
+    for name, data in before.items():  # the complete sweep is untouched
+        assert after[name] == data, name
+    assert sorted(set(after) - set(before)) == ["sweep.partial.csv", "sweep.partial.nc"]
+    printed = json.loads(stdout)
+    assert printed["interrupted"] is True
+    status = [r[printed["header"].index("status")] for r in printed["rows"]]
+    assert status == [0, -2, -2]
+    text = (out / "sweep.partial.csv").read_text()
+    assert "# interrupted:" in text and "not run" in text
+    assert not [p for p in out.iterdir() if p.name.endswith(".part")]
+
+
+def test_a_sweep_interrupted_before_any_case_finished_writes_nothing(
+        capsys, tmp_path, monkeypatch, complete_sweep):
+    out = copy_folder(complete_sweep, tmp_path / "sweep")
+    before = snapshot(out)
+    interrupt_after(monkeypatch, 0)
+    rc, stdout, err = run(capsys, *SWEEP, "--out-dir", str(out))
+    assert rc == 130
+    assert stdout == ""
+    assert "nothing written" in err and "sweep.csv" in err and err.count("\n") == 1
+    assert snapshot(out) == before
+
+
+def test_a_complete_sweep_still_replaces_the_old_one(capsys, tmp_path, complete_sweep):
+    out = copy_folder(complete_sweep, tmp_path / "sweep")
+    (out / "sweep.csv").write_text("old\n")
+    rc, _, err = run(capsys, *SWEEP, "--out-dir", str(out), "--no-plot")
+    assert rc == 0, err
+    assert (out / "sweep.csv").read_text().count("\n") > 3
+
+
+# --------------------------------------------------------------------------- paper
+
+
+@pytest.fixture
+def old_report(tmp_path):
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "report.md").write_text("# old report\n")
+    (out / "report.html").write_text("<html>old</html>\n")
+    (out / "fig4_theta1y_amp.png").write_bytes(b"old figure")
+    return out
+
+
+def test_an_interrupted_paper_run_leaves_the_old_report(capsys, old_report, monkeypatch):
+    from cditm.studies import paper
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt  # what require_complete raises for an interrupted batch
+
+    monkeypatch.setattr(paper, "run_paper", interrupted)
+    before = snapshot(old_report)
+    rc, _, err = run(capsys, "paper", "--out", str(old_report))
+    assert rc == 130
+    assert "left as it was" in err and "cditm: interrupted" in err and "Traceback" not in err
+    assert snapshot(old_report) == before
+
+
+@pytest.mark.parametrize("failure", [KeyboardInterrupt, OSError(28, "No space left on device")])
+def test_a_paper_report_failing_while_written_leaves_the_old_report(capsys, old_report,
+                                                                    monkeypatch, failure):
+    from cditm.studies import paper, report
+
+    monkeypatch.setattr(paper, "run_paper", lambda **kwargs: object())
+
+    def half_written(run, folder):
+        (folder / "fig4_theta1y_amp.png").write_bytes(b"new figure")
+        raise failure
+
+    monkeypatch.setattr(report, "write_figures", half_written)
+    before = snapshot(old_report)
+    rc, _, err = run(capsys, "paper", "--out", str(old_report))
+    assert rc == (130 if failure is KeyboardInterrupt else 2)
+    assert "Traceback" not in err
+    assert snapshot(old_report) == before  # no new figure, no staging folder
+
+
+def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypatch):
+    from cditm.studies import paper, report
+
+    monkeypatch.setattr(paper, "run_paper", lambda **kwargs: object())
+
+    def figures(run, folder):
+        (folder / "fig4_theta1y_amp.png").write_bytes(b"\x89PNG new figure")
+        return {"fig4": "fig4_theta1y_amp.png"}
+
+    monkeypatch.setattr(report, "write_figures", figures)
+    monkeypatch.setattr(report, "render_markdown",
+                        lambda run, figs, timing: "# new\n\n![fig](fig4_theta1y_amp.png)\n")
+    (old_report / "report.md").chmod(0o600)
+    _, info = report.write_paper_report(old_report)
+    after = snapshot(old_report)
+    assert sorted(after) == ["fig4_theta1y_amp.png", "report.html", "report.md"]
+    assert after["report.md"] == b"# new\n\n![fig](fig4_theta1y_amp.png)\n"
+    assert after["fig4_theta1y_amp.png"] == b"\x89PNG new figure"
+    assert b"data:image/png;base64," in after["report.html"]
+    assert (old_report / "report.md").stat().st_mode & 0o777 == 0o600
+    assert info["report"][0] == str(old_report / "report.md")
