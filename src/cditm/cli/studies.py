@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from typing import Any
 
@@ -201,21 +202,35 @@ def cmd_compare(args: argparse.Namespace) -> int:
     if args.plot_reduction:
         from cditm.plotting_studies import plot_reduction
 
-        plot_reduction(rows, args.plot_reduction, "reduction = 1 - with/without (law none)")
+        bars = [{k: math.nan if v is None else v for k, v in row.items()
+                 if k not in ("status", "message")} for row in rows]
+        plot_reduction(bars, args.plot_reduction, "reduction = 1 - with/without (law none)")
+    stopped = comp.stopped()
+    runs = {law: {"status": "stopped" if law in stopped else "finished",
+                  "message": comp.messages.get(law, "finished")} for law in comp.metrics}
     if args.json:
-        print_json({"metrics": comp.metrics, "reduction": rows, "window_s": list(comp.window)})
-        return 0
-    print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame psi_i "
-          "[deg]; last column: the inertial range")
-    print(f"{'law':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
-    for law, m in comp.metrics.items():
-        print(f"{law:<10}{m['psi_i_max']:9.3f}{m['psi_i_min']:9.3f}{m['psi_i_range']:9.3f}"
-              f"{m['psi_i_rms']:9.3f}{m['psi_i_inertial_range']:16.3f}")
-    print("reduction vs none (1 - with/without):")
-    for row in rows:
-        print(f"  {row['law']:<10}" + "  ".join(f"{k} {100 * v:6.1f} %" for k, v in row.items()
-                                                if k != "law"))
-    return 0
+        print_json({"metrics": comp.metrics, "runs": runs, "reduction": rows,
+                    "window_s": list(comp.window)})
+    else:
+        print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame "
+              "psi_i [deg]; last column: the inertial range")
+        print(f"{'law':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
+        for law, m in comp.metrics.items():
+            mark = f"  STOPPED: {stopped[law]}" if law in stopped else ""
+            print(f"{law:<10}{m['psi_i_max']:9.3f}{m['psi_i_min']:9.3f}{m['psi_i_range']:9.3f}"
+                  f"{m['psi_i_rms']:9.3f}{m['psi_i_inertial_range']:16.3f}{mark}")
+        print("reduction vs none (1 - with/without):")
+        for row in rows:
+            if row["status"] != "finished":
+                print(f"  {row['law']:<10}stopped: no reduction ({row['message']})")
+                continue
+            print(f"  {row['law']:<10}" + "  ".join(
+                f"{k} {100 * v:6.1f} %" for k, v in row.items()
+                if k not in ("law", "status", "message")))
+    for law, message in stopped.items():
+        print(f"cditm: warning: law {law}: simulation {message}; its metrics cover only the "
+              "time before the stop and no reduction is computed from it", file=sys.stderr)
+    return EXIT_STOPPED if stopped else 0
 
 
 def cmd_validate(args: argparse.Namespace) -> int:

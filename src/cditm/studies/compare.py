@@ -3,21 +3,42 @@
 The reduction of a metric is ``1 - with / without`` against the law ``none`` (no taglines),
 for the peak magnitude ``max |psi_i|``, the variation range and the RMS of the crane-frame
 in-plane swing (and the same for the inertial swing).
+
+A run that stopped early (a non-finite state, the out-of-plane swing limit) covers only part of
+the window: its metrics are kept, marked, but no reduction is computed from it (``None``), nor
+from any law when the baseline stopped. Each reduction row says ``status`` (``finished`` or
+``stopped``) and the ``message`` of the run.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
+from cditm.batch import Case, require_complete, simulate_many
 from cditm.config import Config, unknown_name_message
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation
 from cditm.laws import law_names
 from cditm.metrics import reduction
-from cditm.studies.paper import Comparison, compare_laws
+from cditm.studies.paper import Comparison
 
 REDUCTION_METRICS = ("peak", "range", "rms")
+SERIES = ("psi_i", "psi_o", "psi_i_inertial", "T1", "T2", "T3", "theta1y")
+FINISHED, STOPPED = "finished", "stopped"
+
+
+@dataclass
+class LawComparison(Comparison):
+    """A :class:`~cditm.studies.paper.Comparison` with each law's run message."""
+
+    messages: dict[str, str] = field(default_factory=dict)
+
+    def stopped(self) -> dict[str, str]:
+        """``{law: message}`` of the runs that stopped early."""
+        return {law: self.messages.get(law, STOPPED) for law in self.metrics
+                if _stopped(self, law)}
 
 
 def peak(metrics: dict[str, float], swing: str = "psi_i") -> float:
@@ -25,18 +46,40 @@ def peak(metrics: dict[str, float], swing: str = "psi_i") -> float:
     return max(abs(metrics[f"{swing}_max"]), abs(metrics[f"{swing}_min"]))
 
 
-def reductions(comp: Comparison, baseline: str = "none") -> list[dict[str, Any]]:
-    """Per law other than ``baseline``: reduction of peak, range and RMS (crane, inertial)."""
+def _stopped(comp: Comparison, law: str) -> bool:
+    return comp.metrics[law].get("status", 0.0) != 0.0
+
+
+def reductions(comp: Comparison, baseline: str = "none",
+               messages: dict[str, str] | None = None) -> list[dict[str, Any]]:
+    """Per law other than ``baseline``: reduction of peak, range and RMS (crane, inertial).
+
+    Each row also holds ``status`` and ``message``; when the law's run or the baseline's
+    stopped early, every reduction of the row is ``None``.
+    """
+    if messages is None:
+        messages = getattr(comp, "messages", {})
     base = comp.metrics[baseline]
     rows = []
     for law, m in comp.metrics.items():
         if law == baseline:
             continue
         row: dict[str, Any] = {"law": law}
+        stopped = _stopped(comp, law) or _stopped(comp, baseline)
         for swing, tag in (("psi_i", ""), ("psi_i_inertial", " inertial")):
+            if stopped:
+                row |= {f"{k}{tag}": None for k in REDUCTION_METRICS}
+                continue
             row[f"peak{tag}"] = reduction(peak(m, swing), peak(base, swing))
             row[f"range{tag}"] = reduction(m[f"{swing}_range"], base[f"{swing}_range"])
             row[f"rms{tag}"] = reduction(m[f"{swing}_rms"], base[f"{swing}_rms"])
+        if _stopped(comp, law):
+            row |= {"status": STOPPED, "message": messages.get(law, STOPPED)}
+        elif stopped:
+            row |= {"status": STOPPED, "message": f"baseline {baseline} "
+                                                  f"{messages.get(baseline, STOPPED)}"}
+        else:
+            row |= {"status": FINISHED, "message": FINISHED}
         rows.append(row)
     return rows
 
@@ -44,8 +87,13 @@ def reductions(comp: Comparison, baseline: str = "none") -> list[dict[str, Any]]
 def compare(config: Config | None = None, laws: Sequence[str] = ("none", "constant", "damping"),
             excitation: Excitation | None = None, t_end: float = 30.0,
             workers: int | None = None, window_start: float | None = None,
-            ) -> tuple[Comparison, list[dict[str, Any]]]:
-    """Run ``config`` under every law (``none`` added as the baseline) and the reductions."""
+            ) -> tuple[LawComparison, list[dict[str, Any]]]:
+    """Run ``config`` under every law (``none`` added as the baseline) and the reductions.
+
+    ``comp.metrics[law]`` holds the metrics with ``status`` (0 finished, > 0 stopped early),
+    ``comp.messages[law]`` what happened (``finished`` or when and why it stopped); see
+    :func:`reductions`.
+    """
     laws = list(dict.fromkeys(laws))
     if not laws:
         raise ConfigError("--laws: give at least one tension law")
@@ -54,7 +102,22 @@ def compare(config: Config | None = None, laws: Sequence[str] = ("none", "consta
             raise ConfigError(unknown_name_message(law, law_names(), what="tension law"))
     if "none" not in laws:
         laws.insert(0, "none")
-    comps, _ = compare_laws({"scenario": excitation}, laws, config, t_end, workers,
-                            progress=False, window_start=window_start)
-    comp = comps["scenario"]
+    config = config or Config()
+    cases = [Case(config, law, excitation, {"law": law}) for law in laws]
+    ds = simulate_many(cases, t_end=t_end, workers=workers, progress=False,
+                       window_start=window_start)
+    require_complete(ds, "comparison")
+    comp = LawComparison("scenario", {})
+    messages: dict[str, str] = {}
+    for i, law in enumerate(laws):
+        comp.metrics[law] = {name: float(ds[name].values[i]) for name in ds.data_vars
+                             if ds[name].dims == ("case",) and ds[name].dtype.kind == "f"}
+        comp.metrics[law]["status"] = float(ds["status"].values[i])
+        messages[law] = str(ds["message"].values[i])
+        comp.series[law] = {n: ds[n].values[i] for n in SERIES if n in ds}
+    comp.t = ds["t"].values
+    period = excitation.period if excitation is not None else config.period
+    ws = window_start if window_start is not None else min(period or 0.0, t_end)
+    comp.window = (float(ws), float(t_end))
+    comp.messages = messages
     return comp, reductions(comp)
