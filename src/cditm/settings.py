@@ -6,9 +6,12 @@ Kept apart from :class:`cditm.config.Config`, which holds only the physical mode
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from cditm.config import read_toml, unknown_name_message
 from cditm.errors import ConfigError
@@ -51,13 +54,18 @@ class RunSettings:
             value = getattr(self, name)
             if value is None and name in ("dt", "window_start"):
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            # any real number (numpy scalars, Fraction, ...) but a bool, stored as a float
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
                 raise ConfigError(f"run setting {name}={value!r} is not a number")
-            lower_ok = value >= 0 if name == "window_start" else value > 0
-            if not (math.isfinite(value) and lower_ok):
+            try:
+                number = float(value)
+            except (OverflowError, ValueError):
+                number = math.inf
+            lower_ok = number >= 0 if name == "window_start" else number > 0
+            if not (math.isfinite(number) and lower_ok):
                 bound = ">= 0" if name == "window_start" else "> 0"
                 raise ConfigError(f"run setting {name}={value!r} s must be finite and {bound}")
-            object.__setattr__(self, name, float(value))
+            object.__setattr__(self, name, number)
 
     def updated(self, **changes: Any) -> RunSettings:
         """A copy with the non-``None`` ``changes`` applied."""

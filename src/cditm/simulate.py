@@ -196,6 +196,19 @@ def assemble_result(
     )
 
 
-def _check_positive(name: str, value: float, unit: str) -> None:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-        raise ConfigError(f"{name}={value!r} {unit} must be finite and > 0")
+def _check_positive(name: str, value: float, unit: str) -> float:
+    """``value`` as a float if it is a finite real number > 0 (any ``numbers.Real`` but bool:
+    ``np.float32``, ``np.int64``, ``Fraction`` ...); otherwise a one-line ConfigError."""
+    import numbers
+
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ConfigError(f"{name}={value!r} {unit} is not a real number; allowed: a finite "
+                          "number > 0")
+    try:
+        number = float(value)
+    except (OverflowError, ValueError):
+        number = math.inf
+    if not (math.isfinite(number) and number > 0):
+        shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
+        raise ConfigError(f"{name}={shown} {unit} must be finite and > 0")
+    return number
