@@ -234,7 +234,15 @@ def _executor(backend: str, workers: int, client: Any) -> tuple[Executor, Any]:
                              dashboard_address=None, silence_logs=logging.ERROR)
         client = Client(owned)
     elif isinstance(client, str):
-        client = owned = Client(client)
+        from cditm.scheduler import check_scheduler_address
+
+        address = check_scheduler_address(client)
+        try:
+            client = owned = Client(address)
+        except Exception as exc:  # no scheduler there, refused, timed out, bad TLS...
+            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+            raise ConfigError(f"cannot connect to the Dask scheduler {address!r}: {first}"
+                              ) from None
     return client.get_executor(), owned
 
 

@@ -30,10 +30,16 @@ from typing import Any
 
 import numpy as np
 
-from cditm.config import Config
+from cditm.config import FORCE_MAX, Config
 from cditm.errors import CditmError, ConfigError
 from cditm.excitation import RegularMotion
 from cditm.statics import TAGLINES
+
+#: At most this many roll (and as many pitch) amplitudes, delta1 values and sea states.
+MAX_SCENARIOS = 50
+MAX_DELTAS = 50
+#: Longest evaluation, in periods after the settling one.
+MAX_PERIODS = 100.0
 
 
 @dataclass(frozen=True)
@@ -102,6 +108,28 @@ class SizingSpec:
               f"N must be finite and >= delta-min={self.delta_min:g} N")
         check("coarse", self.coarse >= 2, "must be >= 2")
         check("bisect", 0 <= self.bisect <= 30, "must be in [0, 30]")
+        # bounds that keep the search finite: a tiny step would ask for billions of scenarios
+        check("periods", self.periods <= MAX_PERIODS, f"must be <= {MAX_PERIODS:g}")
+        if self.period is not None:
+            check("period", 0.1 <= self.period <= 3600.0, "s must be in [0.1, 3600] s")
+        for name in ("psi_i_max", "psi_o_max"):
+            check(name, getattr(self, name) <= 180.0, "deg must be <= 180 deg")
+        for name in ("f1s_max", "delta_max"):
+            check(name, getattr(self, name) <= FORCE_MAX, f"N must be <= {FORCE_MAX:g} N")
+        check("coarse", self.coarse <= 100, "must be <= 100")
+        for top, step in (("roll_max", "roll_step"), ("pitch_max", "pitch_step")):
+            count = getattr(self, top) / getattr(self, step)
+            check(step, count <= MAX_SCENARIOS + 1e-9,
+                  f"deg gives {_count_text(count)} {top.split('_')[0]} scenarios up to "
+                  f"{top.replace('_', '-')}={getattr(self, top):g} deg; allowed: at most "
+                  f"{MAX_SCENARIOS} (a larger step)")
+        count = (self.delta_max - self.delta_min) / self.delta_step + 1.0
+        check("delta_step", count <= MAX_DELTAS + 1e-9,
+              f"N gives {_count_text(count)} values of delta1 from {self.delta_min:g} to "
+              f"{self.delta_max:g} N; allowed: at most {MAX_DELTAS} (a larger step)")
+        if len(self.sea_states) > MAX_SCENARIOS:
+            raise ConfigError(f"size: {len(self.sea_states)} sea states; allowed: at most "
+                              f"{MAX_SCENARIOS}")
         if self.roll_max == 0.0 and self.pitch_max == 0.0 and not self.sea_states:
             raise ConfigError("size: no scenario (roll-max and pitch-max are both 0 and no "
                               "--sea-state is given)")
@@ -125,6 +153,10 @@ class SizingSpec:
     def deltas(self) -> list[float]:
         n = math.floor((self.delta_max - self.delta_min) / self.delta_step + 1e-9)
         return [self.delta_min + i * self.delta_step for i in range(n + 1)]
+
+
+def _count_text(count: float) -> str:
+    return f"{count:.3g}" if math.isfinite(count) else "infinitely many"
 
 
 def _amplitudes(top: float, step: float) -> list[float]:

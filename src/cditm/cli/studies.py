@@ -86,6 +86,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from cditm.errors import ConfigError
     from cditm.output import check_distinct
     from cditm.studies.sweep import (
+        grid_size,
         parse_sweep,
         prepare_out_dir,
         run_sweep,
@@ -104,6 +105,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     laws = _laws_list(args.laws) if args.laws else None
     if laws and args.law:
         raise ConfigError("give either --law or --laws, not both")
+    grid_size(values, laws)
+    if args.scheduler is not None:
+        from cditm.scheduler import check_scheduler_address
+
+        check_scheduler_address(args.scheduler)
     out_dir = prepare_out_dir(args.out_dir)
     complete_files = sweep_files(out_dir, list(values))
     check_distinct([("--out-dir", p) for p in
@@ -233,7 +239,22 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return EXIT_STOPPED if stopped else 0
 
 
+def _record_duration(path: str, t: Any, sample_dt: float) -> float:
+    """The simulated time for a measured record ending at ``t[-1]``: from 0 to its end,
+    rounded up to a whole output interval (the record's own times need not be on that grid).
+    """
+    from cditm.errors import ConfigError
+
+    end = float(t[-1])
+    if not (math.isfinite(end) and end > 0):
+        raise ConfigError(f"--measured {path}: the record ends at t={end:g} s; the simulation "
+                          "starts at t=0 s, so the record needs times after 0 s")
+    steps = math.ceil(end / sample_dt - 1e-9)
+    return round(steps * sample_dt, 9)
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
+    from cditm.errors import ConfigError
     from cditm.output import check_distinct
     from cditm.simulate import simulate
     from cditm.studies.rigdata import read_measured_csv
@@ -247,9 +268,17 @@ def cmd_validate(args: argparse.Namespace) -> int:
         check_distinct([("--plot", args.plot)], input_files(args))
     measured = read_measured_csv(args.measured)
     run = load_run_settings(args.config).updated(law=args.law, window_start=args.window_start)
-    t_end = float(measured["t"][-1])
-    result = simulate(config, law=run.law, t_end=t_end, window_start=run.window_start
-                      if run.window_start is None or run.window_start <= t_end else t_end)
+    t_end = _record_duration(args.measured, measured["t"], run.sample_dt)
+    try:
+        result = simulate(config, law=run.law, t_end=t_end, sample_dt=run.sample_dt,
+                          window_start=run.window_start if run.window_start is None
+                          or run.window_start <= t_end else t_end)
+    except ConfigError as exc:
+        if not str(exc).startswith("t_end="):
+            raise
+        raise ConfigError(f"--measured {args.measured}: the record ends at "
+                          f"t={float(measured['t'][-1]):g} s, so the simulation would run "
+                          f"{t_end:g} s: {exc}") from None
     out = validate(measured, result)
     if args.plot:
         from cditm.plotting_studies import plot_validation
@@ -258,8 +287,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
         plot_validation(measured["t"], measured["psi_i"], result.t, result["psi_i"], args.plot,
                         lag, f"cditm validate: {args.measured}")
     if args.json:
-        print_json({"measured": args.measured, "law": run.law, **out})
-        return 0
+        print_json({"measured": args.measured, "law": run.law, "status": result.summary()[
+            "status"], "message": result.message, **out})
+        return _stopped_exit(result)
     w0, w1 = out["window_s"]
     print(f"cditm validate: {args.measured} against law {run.law}, window {w0:g}-{w1:g} s")
     print(f"{'signal':<8}{'mean |dev|':>12}{'/ range':>9}{'RMS err':>10}{'lag [s]':>9}"
@@ -268,7 +298,16 @@ def cmd_validate(args: argparse.Namespace) -> int:
         print(f"{name:<8}{m['mean_abs_deviation']:12.4f}{100 * m['ratio_to_measured_range']:8.1f}%"
               f"{m['rms_error']:10.4f}{m['lag_s']:9.3f}{m['mean_abs_deviation_lag_removed']:19.4f}")
     print("paper (Section V): 1.72 deg / 24.2 % at 8 deg roll, 0.32 deg / 10.9 % at 4 deg roll")
-    return 0
+    return _stopped_exit(result)
+
+
+def _stopped_exit(result: Any) -> int:
+    """0, or 3 with a warning when the simulation stopped before the record's end."""
+    if result.success:
+        return 0
+    print(f"cditm: warning: simulation {result.message}; the comparison covers only the time "
+          "before the stop", file=sys.stderr)
+    return EXIT_STOPPED
 
 
 COMMANDS = {"sweep": cmd_sweep, "paper": cmd_paper, "compare": cmd_compare,

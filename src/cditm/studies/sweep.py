@@ -23,6 +23,8 @@ from cditm.errors import ConfigError
 from cditm.excitation import Excitation
 
 MAX_VALUES = 10_000
+#: Largest grid a sweep runs (values of every parameter multiplied, times the laws).
+MAX_CASES = 1_000_000
 #: Names of the files of an interrupted sweep (the finished cases), beside the complete ones.
 PARTIAL_STEM = "sweep.partial"
 
@@ -51,9 +53,11 @@ def parse_values(name: str, text: str) -> list[float]:
         if step <= 0 or stop < start:
             raise ConfigError(f"sweep {name}={text!r}: a range needs step > 0 and "
                               "stop >= start")
-        n = math.floor((stop - start) / step + 1e-9)
-        if n + 1 > MAX_VALUES:
-            raise ConfigError(f"sweep {name}={text!r}: {n + 1} values; at most {MAX_VALUES}")
+        count = (stop - start) / step + 1e-9
+        if not count < MAX_VALUES:  # also an overflow to inf (a tiny step)
+            shown = f"{math.floor(count) + 1}" if count < 1e15 else f"{count + 1:.3g}"
+            raise ConfigError(f"sweep {name}={text!r}: {shown} values; at most {MAX_VALUES}")
+        n = math.floor(count)
         return [round(start + k * step, 12) for k in range(n + 1)]
     items = text.split(",")
     if any(not item.strip() for item in items):
@@ -88,6 +92,22 @@ def parse_sweep(specs: Sequence[str]) -> dict[str, list[float]]:
     return out
 
 
+def grid_size(values: dict[str, Sequence[float]], laws: Sequence[str] | None = None) -> int:
+    """Number of cases of the grid of ``values`` times ``laws``, refused past :data:`MAX_CASES`.
+
+    Computed from the counts alone, before any case is built.
+    """
+    n = max(len(laws), 1) if laws else 1
+    for seq in values.values():
+        n *= len(seq)
+    if n > MAX_CASES:
+        counts = " x ".join([*(f"{len(v)} {k}" for k, v in values.items()),
+                             *([f"{len(laws)} laws"] if laws else [])])
+        raise ConfigError(f"sweep of {n:,} cases ({counts}); allowed: at most {MAX_CASES:,} "
+                          "cases (fewer values, or several sweeps)")
+    return n
+
+
 def run_sweep(values: dict[str, list[float]], base: Config | None = None,
               laws: Sequence[str] | None = None, law: str = "damping",
               t_end: float = 30.0, excitation: Excitation | None = None,
@@ -100,6 +120,7 @@ def run_sweep(values: dict[str, list[float]], base: Config | None = None,
     """
     if window_start is not None and window_start > t_end:
         raise ConfigError(f"window_start={window_start:g} s is after t_end={t_end:g} s")
+    grid_size(values, laws)
     cases = grid(base, laws=list(laws) if laws else None, **values)
     ds = simulate_many(cases, law=law, t_end=t_end, excitation=excitation, workers=workers,
                        client=client, progress=progress, keep_series=False,

@@ -1,0 +1,79 @@
+"""The real console script under Ctrl-C and SIGTERM: one line, 130 or 143, nothing lost.
+
+These start ``cditm`` as a user does (the console script of this environment) and signal it
+at a given moment: while the package still loads (the heavy imports), and during a sweep
+into a folder that holds a complete one.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from cditm.cli import main
+
+CDITM = Path(sys.executable).with_name("cditm")
+pytestmark = pytest.mark.skipif(not CDITM.exists() or os.name != "posix",
+                                reason="needs the console script and POSIX signals")
+
+
+def signalled(argv: list[str], sig: int, after: float, cwd: Path,
+              timeout: float = 60.0) -> subprocess.CompletedProcess:
+    proc = subprocess.Popen([str(CDITM), *argv], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(after)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=timeout)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+
+
+def no_temporary_files(folder: Path) -> bool:
+    return not [p for p in folder.rglob("*") if p.name.endswith(".part")]
+
+
+@pytest.mark.parametrize("after", [0.3, 0.6])
+def test_ctrl_c_while_cditm_loads_is_one_line_and_130(tmp_path, after):
+    proc = signalled(["simulate", "--t-end", "30", "--out", "run.nc"], signal.SIGINT, after,
+                     tmp_path)
+    assert "Traceback" not in proc.stderr, proc.stderr
+    if proc.returncode == 0:  # a fast machine finished first: nothing to check
+        pytest.skip("the run finished before the signal")
+    assert proc.returncode == 130, proc.stderr
+    assert proc.stderr.strip().splitlines()[-1] == "cditm: interrupted"
+    assert no_temporary_files(tmp_path)
+
+
+@pytest.fixture(scope="module")
+def old_sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("old") / "sweep"
+    assert main(["sweep", "F1s=30,40", "--t-end", "1", "--out-dir", str(out)]) == 0
+    return {p.name: p.read_bytes() for p in out.iterdir()}
+
+
+LONG_SWEEP = ["sweep", "F1s=20:60:0.5", "--t-end", "60", "--workers", "2", "--out-dir", "sweep"]
+
+
+@pytest.mark.parametrize(("sig", "codes"), [(signal.SIGINT, (130,)),
+                                            (signal.SIGTERM, (143, -signal.SIGTERM))])
+def test_a_signalled_sweep_keeps_the_complete_one_it_would_replace(tmp_path, old_sweep, sig,
+                                                                   codes):
+    out = tmp_path / "sweep"
+    out.mkdir()
+    for name, data in old_sweep.items():
+        (out / name).write_bytes(data)
+    proc = signalled(LONG_SWEEP, sig, 2.5, tmp_path)
+    assert proc.returncode in codes, proc.stderr
+    assert "Traceback" not in proc.stderr, proc.stderr
+    for name, data in old_sweep.items():
+        assert (out / name).read_bytes() == data, name
+    new = sorted({p.name for p in out.iterdir()} - set(old_sweep))
+    assert new in ([], ["sweep.partial.csv", "sweep.partial.nc"]), new
+    if new:
+        assert sig == signal.SIGINT and "left as they were" in proc.stderr
+    assert no_temporary_files(tmp_path)
