@@ -18,7 +18,7 @@ import warnings
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from cditm.cli import main
@@ -35,10 +35,19 @@ WEIRD_NUMBERS = ["nan", "inf", "-inf", "1e308", "-1e308", "1e999", "1e-320", "-0
 SLOW_RUN_S = 30.0
 
 
+def pick(draw, good: list[str], bad: list[str], tame: bool) -> str:
+    """A good value, or (rarely in a tame list, often in a wild one) a bad one."""
+    if bad and draw(st.integers(0, 14 if tame else 2)) == 0:
+        return draw(st.sampled_from(bad))
+    return draw(st.sampled_from(good))
+
+
 @st.composite
-def value_for(draw, name: str) -> str:
+def value_for(draw, name: str, tame: bool) -> str:
     spec = SPECS.get(name)
-    kind = draw(st.sampled_from(["inside", "edge", "outside", "weird"]))
+    kinds = ["inside"] * (16 if tame else 1) + ["edge"] * (2 if tame else 1) + ["outside",
+                                                                                "weird"]
+    kind = draw(st.sampled_from(kinds))
     if spec is None or kind == "weird":
         return draw(st.sampled_from(WEIRD_NUMBERS))
     if kind == "edge":
@@ -53,72 +62,76 @@ def value_for(draw, name: str) -> str:
 
 
 @st.composite
-def overrides(draw, stiff_ok: bool = True) -> list[str]:
+def overrides(draw, tame: bool, stiff_ok: bool = True) -> list[str]:
     names = NAMES if stiff_ok else [n for n in NAMES if n not in STIFF]
     out: list[str] = []
-    for _ in range(draw(st.integers(0, 3))):
-        name = draw(st.sampled_from([*names, "nosuch", "l_pd", "F1S", ""]))
-        out += ["--set", f"{name}={draw(value_for(name))}"]
-    if draw(st.integers(0, 9)) == 0:
+    for _ in range(draw(st.integers(0, 2 if tame else 3))):
+        name = pick(draw, names, ["nosuch", "l_pd", "F1S", ""], tame)
+        out += ["--set", f"{name}={draw(value_for(name, tame))}"]
+    if not tame and draw(st.integers(0, 4)) == 0:
         out += ["--set", draw(st.sampled_from(["L_PD", "=1", "=", "F1s==2"]))]
     return out
 
 
-def maybe(draw, option: str, values: list[str]) -> list[str]:
-    return [option, draw(st.sampled_from(values))] if draw(st.booleans()) else []
+def option(draw, name: str, good: list[str], bad: list[str], tame: bool) -> list[str]:
+    """``[name, value]`` half of the time, else nothing."""
+    return [name, pick(draw, good, bad, tame)] if draw(st.booleans()) else []
 
 
-LAWS = [*law_names(), "bogus"]
-T_END = ["0.5", "1", "2", "0", "-1", "nan", "1e9", "abc", "0.013"]
+LAWS = list(law_names())
 
 
 @st.composite
-def simulate_args(draw, out: str) -> list[str]:
-    law = draw(st.sampled_from(LAWS))
-    argv = ["simulate", "--law", law, "--t-end", draw(st.sampled_from(T_END))]
-    argv += overrides_for(draw, law)
-    argv += maybe(draw, "--sample-dt", ["0.01", "0.02", "0.005", "0", "abc", "0.3"])
-    argv += maybe(draw, "--dt", ["0.001", "0.0025", "0.003", "0", "-1", "nan"])
-    argv += maybe(draw, "--method", ["rk4", "RK45", "DOP853", "bogus"])
-    argv += maybe(draw, "--window-start", ["0", "0.5", "5", "-1", "nan"])
-    argv += maybe(draw, "--out", [f"{out}/r.nc", f"{out}/r.csv", f"{out}/r.txt",
-                                  f"{out}/no/r.nc", out, f"{out}/{'x' * 240}.csv"])
-    argv += maybe(draw, "--sea-state", ["0", "4", "9", "10", "-1"])
-    argv += maybe(draw, "--seed", ["1", "-1", "0"])
-    argv += maybe(draw, "--froude-scale", ["30", "0.5", "nan", "1e9"])
-    argv += maybe(draw, "--heading", ["90", "450", "nan"])
-    if draw(st.integers(0, 11)) == 0:
+def simulate_args(draw, out: str, tame: bool) -> list[str]:
+    law = pick(draw, LAWS, ["bogus", ""], tame)
+    argv = ["simulate", "--law", law, "--t-end",
+            pick(draw, ["0.5", "1", "2", "1.5"], ["0", "-1", "nan", "1e9", "abc", "0.013"], tame)]
+    argv += draw(overrides(tame, stiff_ok=not law.startswith("winch")))
+    argv += option(draw, "--sample-dt", ["0.01", "0.02", "0.05"], ["0", "abc", "0.3", "-1"], tame)
+    argv += option(draw, "--dt", ["0.001", "0.0025", "0.005"], ["0", "-1", "nan", "0.003"],
+                   tame)
+    argv += option(draw, "--method", ["rk4", "rk4", "RK45", "DOP853"], ["bogus"], tame)
+    argv += option(draw, "--window-start", ["0", "0.5", "1"], ["5", "-1", "nan"], tame)
+    argv += option(draw, "--out", [f"{out}/r.nc", f"{out}/r.csv", f"{out}/{'x' * 240}.csv"],
+                   [f"{out}/r.txt", f"{out}/no/r.nc", out], tame)
+    if draw(st.integers(0, 3)) == 0:
+        argv += ["--sea-state", pick(draw, ["0", "3", "4", "6"], ["9", "10", "-1"], tame),
+                 "--seed", pick(draw, ["1", "7"], ["-1"], tame)]
+        argv += option(draw, "--froude-scale", ["30", "50"], ["0.5", "nan", "1e9"], tame)
+        argv += option(draw, "--heading", ["90", "180", "450"], ["nan"], tame)
+    elif not tame and draw(st.booleans()):
+        argv += option(draw, "--heading", ["90"], ["nan"], tame)
+    if draw(st.integers(0, 24)) == 0:  # figures are slow: now and then
         argv += ["--plot", f"{out}/r.png"]
     if draw(st.booleans()):
         argv.append("--json")
     return argv
 
 
-def overrides_for(draw, law: str) -> list[str]:
-    return draw(overrides(stiff_ok=not law.startswith("winch")))
-
-
 @st.composite
-def sweep_args(draw, out: str) -> list[str]:
-    name = draw(st.sampled_from([*NAMES[:20], "nosuch"]))
-    values = draw(st.sampled_from(["30,40", "30", "1:2:1", "5:1:1", "1,1", "abc", "",
-                                   "1:50:1e-320", "1e308,2", "nan"]))
-    argv = ["sweep", f"{name}={values}", "--t-end", draw(st.sampled_from(["0.5", "1", "0"])),
-            "--no-plot", "--out-dir", f"{out}/s", "--workers", draw(st.sampled_from(
-                ["1", "2", "0", "-3"]))]
-    argv += draw(overrides(stiff_ok=False))
-    argv += maybe(draw, "--laws", ["none,damping", "none", "none,none", "bogus", ","])
+def sweep_args(draw, out: str, tame: bool) -> list[str]:
+    name = pick(draw, ["F1s", "delta1", "theta1y_amp", "L_PD", "beta1", *NAMES[:14]],
+                ["nosuch"], tame)
+    values = pick(draw, ["30,40", "30", "4:8:4", "0.5,1.5"],
+                  ["5:1:1", "1,1", "abc", "", "1:50:1e-320", "1e308,2", "nan"], tame)
+    argv = ["sweep", f"{name}={values}", "--t-end", pick(draw, ["0.5", "1"], ["0"], tame),
+            "--no-plot", "--out-dir", f"{out}/s",
+            "--workers", pick(draw, ["1", "2"], ["0", "-3"], tame)]
+    argv += draw(overrides(tame, stiff_ok=False))
+    argv += option(draw, "--laws", ["none,damping", "none", "constant,damping"],
+                   ["none,none", "bogus", ","], tame)
     if draw(st.booleans()):
         argv.append("--json")
     return argv
 
 
 @st.composite
-def compare_args(draw, out: str) -> list[str]:
-    argv = ["compare", "--t-end", draw(st.sampled_from(["0.5", "1", "2", "0", "nan"]))]
-    argv += maybe(draw, "--laws", ["none,damping", "constant", "damping,winch", "bogus", ""])
-    argv += draw(overrides(stiff_ok=False))
-    if draw(st.integers(0, 11)) == 0:
+def compare_args(draw, out: str, tame: bool) -> list[str]:
+    argv = ["compare", "--t-end", pick(draw, ["0.5", "1", "2"], ["0", "nan"], tame)]
+    argv += option(draw, "--laws", ["none,damping", "constant", "none,constant,damping"],
+                   ["bogus", "", "damping,damping"], tame)
+    argv += draw(overrides(tame, stiff_ok=False))
+    if draw(st.integers(0, 24)) == 0:
         argv += ["--plot-reduction", f"{out}/c.png"]
     if draw(st.booleans()):
         argv.append("--json")
@@ -127,15 +140,17 @@ def compare_args(draw, out: str) -> list[str]:
 
 @st.composite
 def argument_lists(draw, out: str) -> list[str]:
-    command = draw(st.sampled_from(["params", "statics", "simulate", "seastates", "sweep",
-                                    "compare"]))
+    """Tame lists (at most a rare bad value: mostly real runs) and wild ones (many)."""
+    tame = draw(st.booleans())
+    command = draw(st.sampled_from(["params", "statics", "simulate", "simulate", "seastates",
+                                    "sweep", "compare"]))
     if command in ("params", "statics"):
-        argv = [command, *draw(overrides())]
+        argv = [command, *draw(overrides(tame))]
         return argv + (["--json"] if draw(st.booleans()) else [])
     if command == "seastates":
         return [command, *(["--json"] if draw(st.booleans()) else [])]
     strategy = {"simulate": simulate_args, "sweep": sweep_args, "compare": compare_args}
-    return draw(strategy[command](out))
+    return draw(strategy[command](out, tame))
 
 
 class SlowRun(BaseException):
@@ -177,6 +192,7 @@ def test_any_command_line_gets_0_2_or_3_and_one_line_errors(work, data):
     folder = Path(tempfile.mkdtemp(dir=work))
     argv = data.draw(argument_lists(str(folder)), label="argv")
     rc, _, err = run_cli(argv)
+    event(f"{argv[0]} exit {rc}")
     assert rc in (0, 2, 3), (argv, rc, err)
     assert "Traceback" not in err, (argv, err)
     lines = err.splitlines()

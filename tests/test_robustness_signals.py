@@ -59,8 +59,8 @@ def old_sweep(tmp_path_factory):
 LONG_SWEEP = ["sweep", "F1s=20:60:0.5", "--t-end", "60", "--workers", "2", "--out-dir", "sweep"]
 
 
-@pytest.mark.parametrize(("sig", "codes"), [(signal.SIGINT, (130,)),
-                                            (signal.SIGTERM, (143, -signal.SIGTERM))])
+# (SIGTERM is tested in-process in test_robustness_output: the same clean-up path)
+@pytest.mark.parametrize(("sig", "codes"), [(signal.SIGINT, (130,))])
 def test_a_signalled_sweep_keeps_the_complete_one_it_would_replace(tmp_path, old_sweep, sig,
                                                                    codes):
     out = tmp_path / "sweep"
