@@ -90,7 +90,10 @@ def simulate_args(draw, out: str, tame: bool) -> list[str]:
     argv += option(draw, "--sample-dt", ["0.01", "0.02", "0.05"], ["0", "abc", "0.3", "-1"], tame)
     argv += option(draw, "--dt", ["0.001", "0.0025", "0.005"], ["0", "-1", "nan", "0.003"],
                    tame)
-    argv += option(draw, "--method", ["rk4", "rk4", "RK45", "DOP853"], ["bogus"], tame)
+    # SciPy's explicit methods on the stiff winch model take about a minute per simulated
+    # second (the solvers' business): with a winch law only rk4
+    methods = ["rk4"] if law.startswith("winch") else ["rk4", "rk4", "RK45", "DOP853"]
+    argv += option(draw, "--method", methods, ["bogus"], tame)
     argv += option(draw, "--window-start", ["0", "0.5", "1"], ["5", "-1", "nan"], tame)
     argv += option(draw, "--out", [f"{out}/r.nc", f"{out}/r.csv", f"{out}/{'x' * 240}.csv"],
                    [f"{out}/r.txt", f"{out}/no/r.nc", out], tame)

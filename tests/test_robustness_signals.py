@@ -25,8 +25,11 @@ pytestmark = pytest.mark.skipif(not CDITM.exists() or os.name != "posix",
 
 def signalled(argv: list[str], sig: int, after: float, cwd: Path,
               timeout: float = 60.0) -> subprocess.CompletedProcess:
+    # a shell's background job inherits SIGINT ignored, and Python then keeps ignoring it:
+    # give the command the default disposition a terminal user's has
     proc = subprocess.Popen([str(CDITM), *argv], cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(after)
     proc.send_signal(sig)
     out, err = proc.communicate(timeout=timeout)
