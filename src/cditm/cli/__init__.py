@@ -27,6 +27,7 @@ from cditm.cli.common import (
     EXIT_STOPPED,
     EXIT_TERMINATED,
     Parser,
+    exit_codes_text,
 )
 from cditm.errors import CditmError, Terminated
 
@@ -40,7 +41,11 @@ __all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_STOPPED", "EXIT_T
 def build_parser() -> argparse.ArgumentParser:
     """The ``cditm`` argument parser with every sub-command."""
     parser = Parser(prog="cditm", description="Simulate and design an offshore crane with a "
-                    "Cable-Driven Inverted Tetrahedron Mechanism (CDITM).")
+                    "Cable-Driven Inverted Tetrahedron Mechanism (CDITM).",
+                    epilog="'cditm COMMAND --help' gives each command's examples, files and "
+                    "exit codes.\n\n" + exit_codes_text(
+                        "a run stopped early, or a batch is incomplete"),
+                    formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action="version", version=f"cditm {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     for module in MODULES:

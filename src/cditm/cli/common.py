@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import textwrap
+from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from cditm.config import Config, load_toml, parse_assignment
@@ -13,6 +15,33 @@ EXIT_ERROR = 2
 EXIT_STOPPED = 3
 EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
+
+
+def exit_codes_text(stopped: str | None = None, interrupted: str | None = None) -> str:
+    """The ``Exit codes:`` block of every command's help (``stopped``: what 3 means for the
+    command, if it can happen; ``interrupted``: what Ctrl-C keeps, if anything)."""
+    rows = [(EXIT_OK, "ok"),
+            (EXIT_ERROR, "bad input: one line naming the parameter or option, the value and "
+                         "what is allowed")]
+    if stopped:
+        rows.append((EXIT_STOPPED, stopped))
+    rows += [(EXIT_INTERRUPTED, interrupted or "interrupted (Ctrl-C); no partial file is left"),
+             (EXIT_TERMINATED, "terminated (SIGTERM); no partial file is left")]
+    lines = ["Exit codes:"]
+    for code, text in rows:
+        lines += textwrap.wrap(text, 92, initial_indent=f"  {code:<5}",
+                               subsequent_indent=" " * 7)
+    return "\n".join(lines)
+
+
+def command_help(examples: Sequence[str], files: str, stopped: str | None = None,
+                 interrupted: str | None = None) -> dict[str, Any]:
+    """``add_parser`` keywords giving a command's help an epilog: examples that run, the files
+    it writes and its exit codes (:func:`exit_codes_text`)."""
+    lines = ["Examples:", *(f"  {e}" for e in examples), "", "Files written:"]
+    lines += textwrap.wrap(files, 92, initial_indent="  ", subsequent_indent="  ")
+    lines += ["", exit_codes_text(stopped, interrupted)]
+    return {"epilog": "\n".join(lines), "formatter_class": argparse.RawDescriptionHelpFormatter}
 
 
 class Parser(argparse.ArgumentParser):

@@ -6,13 +6,20 @@ import argparse
 import sys
 from typing import Any
 
-from cditm.cli.common import add_config_options, load_config, print_json
+from cditm.cli.common import add_config_options, command_help, load_config, print_json
 from cditm.laws import law_names
 
 
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
-    p = sub.add_parser("size", help="smallest F1s, delta1 keeping the swing in limits; winch duty")
+    p = sub.add_parser(
+        "size", help="smallest F1s, delta1 keeping the swing in limits; winch duty",
+        **command_help([
+            "cditm size --roll-max 8 --roll-step 2 --psi-i-max 10 --psi-o-max 3",
+            "cditm size --roll-max 4 --pitch-max 4 --delta-step 8 --json",
+            "cditm size --roll-max 0 --sea-state 4 --seed 1 --froude-scale 30 --psi-i-max 25",
+        ], "none; prints the design and winch duty (or JSON) to standard output. When no "
+           "searched design is feasible it says so (a warning, exit 0)."))
     add_config_options(p)
     p.add_argument("--law", default="winch",
                    choices=[n for n in law_names() if n.startswith("winch")],

@@ -11,6 +11,7 @@ from cditm import __version__
 from cditm.cli.common import (
     EXIT_STOPPED,
     add_config_options,
+    command_help,
     input_files,
     load_config,
     num,
@@ -26,13 +27,30 @@ from cditm.statics import TAGLINES, solve_statics
 
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
-    p = sub.add_parser("params", help="list every parameter with value, unit and meaning")
+    p = sub.add_parser("params", help="list every parameter with value, unit and meaning",
+                       **command_help([
+                           "cditm params",
+                           "cditm params --set theta1y_amp=8 --json",
+                           "cditm params --config examples/table1.toml",
+                       ], "none; prints the table (or JSON) to standard output."))
     add_config_options(p)
 
-    p = sub.add_parser("statics", help="static pre-tensions, thresholds and hoist tension")
+    p = sub.add_parser("statics", help="static pre-tensions, thresholds and hoist tension",
+                       **command_help([
+                           "cditm statics",
+                           "cditm statics --set F1s=25 --set beta1=60 --json",
+                       ], "none; prints the equilibrium (or JSON) to standard output."))
     add_config_options(p)
 
-    p = sub.add_parser("simulate", help="simulate the crane with CDITM")
+    p = sub.add_parser("simulate", help="simulate the crane with CDITM", **command_help([
+        "cditm simulate --plot swing.png",
+        "cditm simulate --law damping --set theta1y_amp=8 --t-end 60 --out run.nc --out run.csv",
+        "cditm simulate --config examples/table1.toml --json",
+        "cditm simulate --sea-state 4 --seed 1 --froude-scale 30 --t-end 20",
+    ], "--out FILE.nc or FILE.csv (the time series, repeatable) and --plot FILE.png/.pdf/.svg; "
+       "each written atomically, every path checked before the run starts.",
+        stopped="the run stopped early (non-finite state, out-of-plane swing limit): the "
+                "message says when and why; the files hold the samples up to the stop"))
     add_config_options(p)
     p.add_argument("--law", choices=law_names(), help="tension law (default damping)")
     p.add_argument("--t-end", type=float, metavar="S", help="duration [s] (default 30)")
@@ -46,7 +64,9 @@ def register(sub: Any) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="figure of swing and tensions")
     add_sea_options(p)
 
-    p = sub.add_parser("seastates", help="the WMO sea-state code table (Hs, Tp)")
+    p = sub.add_parser("seastates", help="the WMO sea-state code table (Hs, Tp)",
+                       **command_help(["cditm seastates", "cditm seastates --json"],
+                                      "none; prints the table (or JSON) to standard output."))
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
 
 

@@ -12,6 +12,7 @@ from cditm.cli.common import (
     EXIT_STOPPED,
     add_batch_options,
     add_config_options,
+    command_help,
     input_files,
     load_config,
     print_json,
@@ -23,7 +24,19 @@ from cditm.settings import load_run_settings
 
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
-    p = sub.add_parser("sweep", help="sweep parameters: per-case metrics (CSV, NetCDF), figures")
+    p = sub.add_parser(
+        "sweep", help="sweep parameters: per-case metrics (CSV, NetCDF), figures",
+        **command_help([
+            "cditm sweep F1s=25:54:1 delta1=11,24 --laws none,damping --out-dir sweep",
+            "cditm sweep theta1y_amp=4:8:1 --t-end 12 --no-plot --json --out-dir sweep",
+            "cditm sweep L_PD=0.6:1.8:0.3 --workers 2 --progress --out-dir sweep",
+        ], "DIR/sweep.csv and DIR/sweep.nc (one row per case), DIR/sweep_NAME.png per swept "
+           "parameter (unless --no-plot). An interrupted sweep writes only "
+           "DIR/sweep.partial.csv and DIR/sweep.partial.nc (the cases that finished) and "
+           "leaves the files of a complete sweep as they were. At most 1,000,000 cases.",
+            stopped="a case stopped early or failed (its row says why in 'message')",
+            interrupted="interrupted (Ctrl-C): the finished cases are in sweep.partial.*; "
+                        "nothing else is replaced"))
     p.add_argument("specs", nargs="*", metavar="NAME=VALUES",
                    help="v1,v2,... or start:stop:step (inclusive); several give a grid")
     p.add_argument("--config", metavar="FILE.toml", help="TOML file of parameters")
@@ -41,12 +54,30 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     add_sea_options(p)
 
-    p = sub.add_parser("paper", help="reproduce the paper's Sections IV-V: figures and report")
+    p = sub.add_parser(
+        "paper", help="reproduce the paper's Sections IV-V: figures and report",
+        **command_help([
+            "cditm paper --out report",
+            "cditm paper --out report --workers 2 --json",
+        ], "DIR/report.md, DIR/report.html (standalone, figures embedded) and one PNG per study "
+           "and comparison. They are moved into DIR only once all are written: an interrupted "
+           "or failed run leaves an earlier report as it was.",
+            interrupted="interrupted (Ctrl-C): no report is written; an earlier one is kept"))
     p.add_argument("--out", default="report", metavar="DIR", help="output folder (./report)")
     p.add_argument("--workers", type=int, metavar="N", help="worker threads (default: cores)")
     p.add_argument("--json", action="store_true", help="print the verdicts as JSON")
 
-    p = sub.add_parser("compare", help="one scenario across laws: with vs without CDITM")
+    p = sub.add_parser(
+        "compare", help="one scenario across laws: with vs without CDITM",
+        **command_help([
+            "cditm compare --laws none,constant,damping --set theta1y_amp=8 --plot c.png "
+            "--plot-reduction r.png",
+            "cditm compare --laws none,damping --t-end 12 --json",
+            "cditm compare --sea-state 4 --seed 1 --froude-scale 30 --laws none,damping",
+        ], "--plot FILE.png (overlaid swing) and --plot-reduction FILE.png (reduction bars), "
+           "if given; none otherwise.",
+            stopped="a law's run stopped early: it is marked, a warning says when and why, "
+                    "and no reduction is computed from it"))
     add_config_options(p)
     p.add_argument("--laws", default="none,constant,damping", metavar="A,B,...",
                    help="tension laws (default none,constant,damping; none is the baseline)")
@@ -55,7 +86,17 @@ def register(sub: Any) -> None:
     p.add_argument("--plot-reduction", metavar="FILE.png", help="reduction bar figure")
     add_sea_options(p)
 
-    p = sub.add_parser("validate", help="a rig measurement against the simulation")
+    p = sub.add_parser(
+        "validate", help="a rig measurement against the simulation",
+        **command_help([
+            "cditm validate --measured examples/synthetic_rig_roll8.csv --set theta1y_amp=8 "
+            "--plot v.png",
+            "cditm validate --measured examples/synthetic_rig_roll8.csv --set theta1y_amp=8 "
+            "--json",
+        ], "--plot FILE.png (measured and simulated overlaid), if given; none otherwise. The "
+           "simulation runs from 0 to the record's last time.",
+            stopped="the simulation stopped before the record's end: the comparison covers "
+                    "only the time before the stop"))
     add_config_options(p)
     p.add_argument("--measured", required=True, metavar="FILE.csv",
                    help="columns t [s], psi_i [deg]; optional psi_o, T1, T2, T3")
