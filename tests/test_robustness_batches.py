@@ -97,6 +97,23 @@ def test_a_complete_sweep_still_replaces_the_old_one(capsys, tmp_path, complete_
     assert (out / "sweep.csv").read_text().count("\n") > 3
 
 
+def test_a_sweep_failing_while_its_files_are_written_leaves_the_old_set(
+        capsys, tmp_path, monkeypatch, complete_sweep):
+    import cditm.plotting_studies
+
+    out = copy_folder(complete_sweep, tmp_path / "sweep")
+    before = snapshot(out)
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt  # after the new sweep.csv and sweep.nc were written
+
+    monkeypatch.setattr(cditm.plotting_studies, "plot_sweep", interrupted)
+    rc, _, err = run(capsys, "sweep", "F1s=30,40,50", "--t-end", "0.5", "--workers", "1",
+                     "--out-dir", str(out))
+    assert rc == 130 and "Traceback" not in err
+    assert snapshot(out) == before  # no new table beside the old figure, no staging folder
+
+
 # --------------------------------------------------------------------------- paper
 
 

@@ -324,3 +324,12 @@ def test_a_staged_folder_moves_in_whole_or_not_at_all(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig.png", "report.md"]
     assert (tmp_path / "report.md").read_text() == "new"
     assert stat.S_IMODE((tmp_path / "report.md").stat().st_mode) == 0o600
+
+
+def test_an_error_in_a_staged_folder_names_the_final_file(tmp_path):
+    with pytest.raises(OSError) as info, atomic_folder_files(tmp_path) as stage:
+        write_text(stage / "report.md", "x")
+        with atomic_path(stage / "report.html") as tmp:
+            raise OSError(28, "No space left on device", str(tmp))
+    assert info.value.filename == str(tmp_path / "report.html")
+    assert list(tmp_path.iterdir()) == []

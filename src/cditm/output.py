@@ -224,6 +224,12 @@ def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
             target = folder / item.name
             os.chmod(item, _new_mode(target))
             os.replace(item, target)
+    except OSError as exc:  # name the file the user will look for, not the staging folder
+        where = Path(exc.filename) if exc.filename else None
+        if where is None or not where.is_relative_to(stage):
+            raise
+        raise OSError(exc.errno, exc.strerror or str(exc),
+                      str(folder / where.relative_to(stage))) from None
     finally:
         shutil.rmtree(stage, ignore_errors=True)
 

@@ -31,7 +31,8 @@ def register(sub: Any) -> None:
             "cditm sweep theta1y_amp=4:8:1 --t-end 12 --no-plot --json --out-dir sweep",
             "cditm sweep L_PD=0.6:1.8:0.3 --workers 2 --progress --out-dir sweep",
         ], "DIR/sweep.csv and DIR/sweep.nc (one row per case), DIR/sweep_NAME.png per swept "
-           "parameter (unless --no-plot). An interrupted sweep writes only "
+           "parameter (unless --no-plot), moved into DIR together once all are written. An "
+           "interrupted sweep writes only "
            "DIR/sweep.partial.csv and DIR/sweep.partial.nc (the cases that finished) and "
            "leaves the files of a complete sweep as they were. At most 1,000,000 cases.",
             stopped="a case stopped early or failed (its row says why in 'message')",

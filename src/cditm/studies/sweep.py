@@ -210,27 +210,32 @@ def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir
 
     ``partial`` (an interrupted batch): write ``sweep.partial.csv`` and ``sweep.partial.nc``
     instead, and no figures, leaving the files of an earlier complete sweep as they are.
-    Returns the table header, its rows and the files written.
+    Returns the table header, its rows and the files written. The files are written into a
+    staging folder and moved into ``out_dir`` together once all are written, so an error or
+    Ctrl-C while writing never leaves a new table beside old figures.
     """
     from cditm import __version__
-    from cditm.output import write_netcdf, write_table_csv
+    from cditm.output import atomic_folder_files, write_netcdf, write_table_csv
 
+    out_dir = Path(out_dir)
     csv_path, nc_path = sweep_files(out_dir, list(values), partial)[:2]
     header, rows = metrics_table(ds)
-    write_table_csv(csv_path, header, rows,
-                    {"cditm_version": __version__, "swept": ds.attrs["swept"],
-                     "laws": ds.attrs["laws"], "t_end_s": t_end,
-                     "base_config": json.dumps(config.as_dict()),
-                     **({"interrupted": "yes: cases with status -2 were not run"}
-                        if partial else {})})
-    write_netcdf(ds, nc_path)
     files = [str(csv_path), str(nc_path)]
-    if plot and not partial:
-        from cditm.plotting_studies import plot_sweep
+    with atomic_folder_files(out_dir) as stage:
+        write_table_csv(stage / csv_path.name, header, rows,
+                        {"cditm_version": __version__, "swept": ds.attrs["swept"],
+                         "laws": ds.attrs["laws"], "t_end_s": t_end,
+                         "base_config": json.dumps(config.as_dict()),
+                         **({"interrupted": "yes: cases with status -2 were not run"}
+                            if partial else {})})
+        write_netcdf(ds, stage / nc_path.name)
+        if plot and not partial:
+            from cditm.plotting_studies import plot_sweep
 
-        for name in values:
-            xs, lines = sweep_lines(ds, name)
-            files.append(str(plot_sweep(xs, lines, out_dir / f"sweep_{name}.png",
-                                        f"{name} [{SPECS[name].unit}]",
-                                        title=f"cditm sweep of {name}")))
+            for name in values:
+                xs, lines = sweep_lines(ds, name)
+                figure = f"sweep_{name}.png"
+                plot_sweep(xs, lines, stage / figure, f"{name} [{SPECS[name].unit}]",
+                           title=f"cditm sweep of {name}")
+                files.append(str(out_dir / figure))
     return header, rows, files
