@@ -150,7 +150,13 @@ def sea_response(sea: SeaSpec, config: Config | None = None, law: str | TensionL
     w_lo, w_hi = spectra.energy_band(sea.hs, sea.tp, sea.gamma_used)
     w_full = np.linspace(w_lo, w_hi, int(n_omega))
     s_wave = sea.density(w_full)
-    raos = vessel.rao(w_full, heading)
+    kwargs: dict = {}
+    if hasattr(vessel, "equivalent_roll_damping"):  # as the irregular motion does, same grid
+        from cditm.sea.irregular import frequency_grid
+
+        grid = frequency_grid(sea)
+        kwargs["roll_damping"] = vessel.equivalent_roll_damping(grid, sea.density(grid), heading)
+    raos = vessel.rao(w_full, heading, **kwargs)
     ignored = [d for d, z in raos.items() if d not in INPUTS and np.any(np.abs(z) > 0)]
     if ignored:
         warnings.warn(f"the vessel's {', '.join(ignored)} are not inputs of the linear model "
