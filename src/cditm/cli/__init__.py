@@ -16,11 +16,11 @@ import sys
 from collections.abc import Sequence
 
 from cditm import __version__
-from cditm.cli import design, run, studies
+from cditm.cli import design, run, studies, viz
 from cditm.cli.common import EXIT_ERROR, EXIT_STOPPED, Parser
 from cditm.errors import CditmError
 
-MODULES = (run, design, studies)
+MODULES = (run, design, studies, viz)
 COMMANDS = {name: fn for m in MODULES for name, fn in m.COMMANDS.items()}
 
 __all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_STOPPED", "build_parser", "main"]

@@ -43,6 +43,9 @@ def register(sub: Any) -> None:
     p.add_argument("--out", action="append", default=[], metavar="FILE",
                    help="write the time series (.nc or .csv; repeatable)")
     p.add_argument("--plot", metavar="FILE.png", help="figure of swing and tensions")
+    p.add_argument("--animate", action="append", default=[], metavar="FILE",
+                   help="animation of the run (.gif, .mp4, .html, .pvd; repeatable; the "
+                        "options of 'cditm animate' with their defaults)")
     add_sea_options(p)
 
     p = sub.add_parser("seastates", help="the WMO sea-state code table (Hs, Tp)")
@@ -158,6 +161,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from cditm.plotting import check_figure_path
 
         check_figure_path(args.plot)
+    if args.animate:
+        from cditm.viz.animate import check_animation_path
+
+        for path in args.animate:
+            check_animation_path(path, "--animate")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result = simulate(
@@ -175,6 +183,12 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from cditm.plotting import plot_swing
 
         plot_swing(result, args.plot)
+    if args.animate:
+        from cditm.cli.viz import write_animations
+        from cditm.viz.animate import AnimationOptions
+        from cditm.viz.scene import scene_from_result
+
+        write_animations(scene_from_result(result), args.animate, AnimationOptions())
     summary = result.summary()
     if args.json:
         print_json(summary)
