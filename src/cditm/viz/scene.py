@@ -27,7 +27,7 @@ import numpy as np
 
 from cditm.config import SPECS, Config
 from cditm.errors import ConfigError
-from cditm.frames import crane_geometry, jib_axes, ship_rotation_T
+from cditm.frames import crane_geometry, jib_axes, rot
 from cditm.kinematics import swing_unit_vector
 from cditm.mechanism import Mechanism, resolve
 
@@ -327,8 +327,7 @@ def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
     origin = np.zeros((n, 3)) if translation is None else np.asarray(translation,
                                                                       float).reshape(n, 3)
     payload = np.asarray(payload, dtype=float).reshape(n, 3)
-    zeros = np.zeros((n, 3))
-    rotation = ship_rotation_T(np.radians(angles_deg), zeros, zeros)[0]
+    rotation = ship_to_inertial(np.radians(angles_deg))
     body, body_names, struct, water = _body(config)
     mg = resolve(config)
     k = mg.n_lines
@@ -373,6 +372,14 @@ def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
                  info=info or {})
 
 
+def ship_to_inertial(angles: np.ndarray) -> np.ndarray:
+    """``A = R01^T = Rz^T Ry^T Rx^T`` (eqs. 2-5) for ship angles ``(n, 3)`` [rad], shape
+    (n, 3, 3): the rotation alone (:func:`cditm.frames.ship_rotation_T` adds its rates)."""
+    a = np.asarray(angles, dtype=float)
+    rx, ry, rz = (rot(axis, a[:, k]).swapaxes(-1, -2) for k, axis in enumerate("xyz"))
+    return rz @ ry @ rx
+
+
 def _angles(get: Any, has: Any, n: int) -> tuple[np.ndarray, np.ndarray | None]:
     angles = np.zeros((n, 3))
     for col, name in enumerate(("theta1x", "theta1y", "theta1z")):
@@ -396,15 +403,21 @@ def describe(law: Any, mechanism: str, excitation: Any) -> str:
     return "cditm: " + ", ".join(p for p in parts if p)
 
 
-def scene_from_result(result: Any) -> Scene:
-    """The scene of a :class:`~cditm.results.SimulationResult`."""
-    n = result.t.size
-    angles, translation = _angles(result.data.__getitem__, result.data.__contains__, n)
-    payload = np.column_stack([result.data[c] for c in ("x_P", "y_P", "z_P")])
+def scene_from_result(result: Any, frames: np.ndarray | None = None) -> Scene:
+    """The scene of a :class:`~cditm.results.SimulationResult` (at sample indices ``frames``
+    only, when given)."""
+    sel = slice(None) if frames is None else np.asarray(frames, dtype=int)
+    t = result.t[sel]
+
+    def get(name: str) -> np.ndarray:
+        return result.data[name][sel]
+
+    angles, translation = _angles(get, result.data.__contains__, t.size)
+    payload = np.column_stack([get(c) for c in ("x_P", "y_P", "z_P")])
     k = len(result.tagline_names)
-    tension = np.column_stack([result.data[f"T{j + 1}"] for j in range(k)]) if k else None
+    tension = np.column_stack([get(f"T{j + 1}") for j in range(k)]) if k else None
     title = describe(result.law, result.config.mechanism.kind, result.excitation)
-    return build_scene(result.config, result.t, angles, translation, payload, tension, title,
+    return build_scene(result.config, t, angles, translation, payload, tension, title,
                        info={"law": result.law.get("law"), "status": result.status,
                              "message": result.message})
 
