@@ -1,5 +1,5 @@
 """Command line: ``cditm params | statics | simulate | seastates | size | sweep | paper |
-compare | validate``. Only wires the library together.
+compare | validate | animate | geometry | explore``. Only wires the library together.
 
 Every error the program raises on purpose is printed as one line, ``cditm: error: ...``, with
 exit code 2; a simulation that stops early exits with 3 after writing what it computed. Each
