@@ -210,3 +210,16 @@ def test_scene_json_is_compact_and_complete():
     assert len(data["body"]) + len(data["moving"][0]) // 3 == len(data["names"])
     assert {s[2] for s in data["segments"]} >= {"jib", "hoist", "tagline", "knuckle"}
     assert "http" not in text
+
+
+def test_a_law_without_taglines_draws_none(tmp_path):
+    import xarray as xr
+
+    result = cditm.simulate(Config(), law="none", t_end=1.0)
+    scene = scene_from_result(result)
+    assert not [s for s in scene.segments if s.kind == "tagline"]
+    assert [s for s in scene.segments if s.kind == "knuckle"]  # the crane keeps its jibs
+    path = tmp_path / "none.nc"
+    cditm.output.write_netcdf(result.to_xarray(), path)
+    with xr.open_dataset(path, engine="scipy") as ds:
+        assert scene_from_dataset(ds.load()).segments == scene.segments

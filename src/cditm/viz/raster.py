@@ -172,8 +172,11 @@ class Renderer:
         draw = ImageDraw.Draw(img)
         self._sea(draw)
         s = self.scene
-        draw.text((10 * k, 6 * k), s.title, fill=TEXT, font=self._small)
-        if s.tagline_names:
+        title, room = s.title, (w - 190) * k  # clear of the frame counter
+        while title and self._small.getlength(title) > room:
+            title = title[:-2] + "…"
+        draw.text((10 * k, 6 * k), title, fill=TEXT, font=self._small)
+        if any(seg.kind == "tagline" for seg in s.segments):
             x0, y0, bw, bh = 12, h - 30, 180, 10
             n = len(PALETTE)
             for j, colour in enumerate(PALETTE):

@@ -303,7 +303,7 @@ def _anchor_names(config: Config, tagline_names: tuple[str, ...]) -> list[str]:
 def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
                 translation: np.ndarray | None, payload: np.ndarray,
                 tension: np.ndarray | None = None, title: str = "",
-                info: dict[str, Any] | None = None) -> Scene:
+                info: dict[str, Any] | None = None, taglines_used: bool = True) -> Scene:
     """A scene from the geometry of ``config`` and the motion of ship and payload.
 
     Parameters
@@ -320,6 +320,9 @@ def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
         Payload position P, inertial [m].
     tension : ndarray, shape (n, k), optional
         Tagline tensions [N].
+    taglines_used : bool
+        False for a law that leaves the taglines out (law ``none``): the knuckle jibs are
+        drawn, the taglines not (they would only ever look slack).
     """
     t = np.asarray(t, dtype=float)
     n = t.size
@@ -349,7 +352,7 @@ def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
     segments.append(Segment(index["D"], index["P"], "hoist"))
     anchors = [index[a] for a in _anchor_names(config, mg.names)]
     grip_index = [m + g for g in grips]
-    for line in range(k):
+    for line in range(k if taglines_used else 0):
         segments.append(Segment(anchors[line], grip_index[line], "tagline", line))
     if tension is None:
         tension = np.zeros((n, k))
@@ -395,6 +398,16 @@ def _angles(get: Any, has: Any, n: int) -> tuple[np.ndarray, np.ndarray | None]:
     return angles, translation
 
 
+def _law_uses_taglines(name: Any, config: Config) -> bool:
+    """Whether law ``name`` pulls on the taglines (unknown names: assume it does)."""
+    from cditm.laws import make_law
+
+    try:
+        return bool(make_law(name, config).uses_taglines)
+    except ConfigError:
+        return True
+
+
 def describe(law: Any, mechanism: str, excitation: Any) -> str:
     """A one-line title: law, mechanism, excitation."""
     law_name = law.get("law") if isinstance(law, dict) else law
@@ -417,9 +430,10 @@ def scene_from_result(result: Any, frames: np.ndarray | None = None) -> Scene:
     k = len(result.tagline_names)
     tension = np.column_stack([get(f"T{j + 1}") for j in range(k)]) if k else None
     title = describe(result.law, result.config.mechanism.kind, result.excitation)
+    used = result.tension_law is None or bool(result.tension_law.uses_taglines)
     return build_scene(result.config, t, angles, translation, payload, tension, title,
                        info={"law": result.law.get("law"), "status": result.status,
-                             "message": result.message})
+                             "message": result.message}, taglines_used=used)
 
 
 def config_from_attrs(attrs: dict[str, Any], where: str = "the file") -> Config:
@@ -488,9 +502,11 @@ def scene_from_dataset(ds: Any, where: str = "the file") -> Scene:
 
     law, excitation = attr_json("law") or {}, attr_json("excitation") or {}
     title = describe(law, config.mechanism.kind, excitation)
-    info = {"law": law.get("law") if isinstance(law, dict) else None,
-            "status": attrs.get("status"), "message": attrs.get("message")}
-    return build_scene(config, t, angles, translation, payload, tension, title, info)
+    law_name = law.get("law") if isinstance(law, dict) else None
+    info = {"law": law_name, "status": attrs.get("status"), "message": attrs.get("message")}
+    used = not isinstance(law_name, str) or _law_uses_taglines(law_name, config)
+    return build_scene(config, t, angles, translation, payload, tension, title, info,
+                       taglines_used=used)
 
 
 def rest_scene(config: Config, title: str = "") -> Scene:

@@ -255,7 +255,9 @@
     var s = this.scene, v = this.view, th = s.theta[k];
     ctx.fillStyle = COLOURS.text;
     ctx.font = "11px sans-serif";
-    ctx.fillText(s.title || "", 10, 16);
+    var title = s.title || "";
+    while (title && ctx.measureText(title).width > v.w - 190) { title = title.slice(0, -2) + "…"; }
+    ctx.fillText(title, 10, 16);
     ctx.font = "14px sans-serif";
     var line = "t = " + s.t[k].toFixed(2) + " s    roll theta1y = " + fmt(th[1]) +
       " deg    pitch theta1x = " + fmt(th[0]) + " deg";
@@ -264,7 +266,7 @@
     ctx.font = "11px sans-serif";
     ctx.fillStyle = "#5a5a5a";
     ctx.fillText("frame " + (k + 1) + "/" + s.t.length + "  view " + this.viewName, v.w - 170, 16);
-    if (!s.taglines.length) { return; }
+    if (!s.segments.some(function (g) { return g[2] === "tagline"; })) { return; }
     var x0 = 12, y0 = v.h - 30, bw = 180, bh = 10, pal = s.palette;
     for (var j = 0; j < pal.length; j++) {
       ctx.fillStyle = pal[j];
