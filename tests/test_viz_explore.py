@@ -248,3 +248,25 @@ def test_parse_request_builds_the_config_the_cli_would():
 def test_port_is_checked():
     with pytest.raises(ConfigError, match="--port"):
         explore.make_server(70000, warm=False)
+
+
+def test_any_slider_setting_gets_a_run_or_a_one_line_refusal(server):
+    """Random settings across the sliders' ranges, laws and mechanisms: never a server error."""
+    rng = random.Random(7)
+    spec = explore.param_specs()
+    outcomes = {200: 0, 400: 0}
+    for _ in range(40):
+        params = {s["name"]: round(rng.uniform(s["min"], s["max"]) / s["step"]) * s["step"]
+                  for s in spec["sliders"] if rng.random() < 0.6}
+        body = {"params": params, "law": rng.choice(spec["laws"]),
+                "mechanism": rng.choice(spec["mechanisms"]), "t_end": rng.choice([5, 10, 30])}
+        status, data = _run(server, body)
+        assert status in outcomes, (status, body, data)
+        outcomes[status] += 1
+        if status == 400:
+            assert "\n" not in data["error"] and data["error"], body
+        else:
+            assert data["status"] in ("finished", "stopped")
+            json.dumps(data, allow_nan=False)
+    print("random settings:", outcomes)
+    assert outcomes[200] > 10
