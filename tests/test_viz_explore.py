@@ -75,7 +75,8 @@ def test_a_run_returns_scene_series_and_metrics_fast(server):
     status, data = _run(server, {"params": {"theta1y_amp": "8"}, "law": "damping"})
     assert status == 200 and data["ok"]
     assert data["summary"]["psi_i"]["range"] > 0
-    assert len(data["scene"]["t"]) == 601 and len(data["series"]["t"]) == 1001
+    assert data["scene"]["t"]["shape"] == [601] and data["series"]["t"]["shape"] == [1001]
+    assert data["scene"]["A"]["shape"] == [601, 9]
     times = []
     for amp in ("6", "6.5", "7", "7.5", "8"):
         t0 = time.perf_counter()

@@ -223,3 +223,17 @@ def test_a_law_without_taglines_draws_none(tmp_path):
     cditm.output.write_netcdf(result.to_xarray(), path)
     with xr.open_dataset(path, engine="scipy") as ds:
         assert scene_from_dataset(ds.load()).segments == scene.segments
+
+
+def test_packed_arrays_round_trip_as_float32():
+    import base64
+
+    from cditm.viz.scene import packed
+
+    x = np.array([[1.5, -2.25, np.nan], [1e-3, 30.0, 7.0]])
+    p = packed(x)
+    back = np.frombuffer(base64.b64decode(p["f32"]), dtype="<f4").reshape(p["shape"])
+    np.testing.assert_allclose(back, np.nan_to_num(x), rtol=1e-7)
+    scene = scene_from_result(cditm.simulate(Config(), t_end=1.0))
+    data = scene.to_json(binary=True)
+    assert data["A"]["shape"] == [scene.n_frames, 9] and isinstance(data["body"], list)

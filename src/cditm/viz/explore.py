@@ -36,8 +36,6 @@ from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Any
 
-import numpy as np
-
 from cditm.config import SPECS, Config, parse_value
 from cditm.errors import CditmError, ConfigError
 from cditm.laws import law_names
@@ -153,20 +151,20 @@ def run_payload(config: Config, law: str, t_end: float) -> dict[str, Any]:
     """Simulate and package scene, plot series and metrics for the page."""
     from cditm.simulate import simulate
     from cditm.viz.animate import frame_plan
-    from cditm.viz.scene import scene_from_result
+    from cditm.viz.scene import packed, scene_from_result
 
     started = time.perf_counter()
     result = simulate(config, law=law, t_end=t_end)
     sim_ms = 1e3 * (time.perf_counter() - started)
     frames, fps = frame_plan(result.t, SCENE_FPS, 1.0)
     scene = scene_from_result(result, frames)
-    scene_json = scene.to_json() | {"fps": fps, "speed": 1.0, "trail_s": 2.0}
+    scene_json = scene.to_json(binary=True) | {"fps": fps, "speed": 1.0, "trail_s": 2.0}
     step = slice(None, None, SERIES_STEP)
-    series = {"t": np.round(result.t[step], 4).tolist()}
+    series = {"t": packed(result.t[step])}
     names = ["psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial",
              *(f"T{k + 1}" for k in range(len(result.tagline_names))), "hoist_tension"]
     for name in names:
-        series[name] = np.round(np.nan_to_num(result[name][step]), 4).tolist()
+        series[name] = packed(result[name][step])
     summary = result.summary()
     return {"ok": True, "scene": scene_json, "series": series, "taglines":
             list(result.tagline_names), "summary": summary, "warnings": summary["warnings"],

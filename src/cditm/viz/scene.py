@@ -172,12 +172,20 @@ class Scene:
             theta=self.theta[frames], water=self.water, kind=self.kind, title=self.title,
             info=self.info)
 
-    def to_json(self, digits: int = 4) -> dict[str, Any]:
-        """A JSON-ready mapping the web renderer (``web/scene.js``) draws."""
+    def to_json(self, digits: int = 4, binary: bool = False) -> dict[str, Any]:
+        """A JSON-ready mapping the web renderer (``web/scene.js``) draws.
+
+        ``binary``: the per-frame arrays as :func:`packed` float32 (what the explorer sends:
+        no float formatting on the server, no float parsing in the browser); otherwise
+        nested lists rounded to ``digits`` decimals (readable, what the HTML player embeds).
+        """
         from cditm.results import json_ready
 
         def r(x: np.ndarray, d: int = digits) -> Any:
             return np.round(np.nan_to_num(np.asarray(x, dtype=float)), d).tolist()
+
+        def f(x: np.ndarray, d: int = digits) -> Any:  # a per-frame array
+            return packed(x) if binary else r(x, d)
 
         lo, hi = self.tension_range()
         return {
@@ -190,10 +198,19 @@ class Scene:
             "F_s": [None if not math.isfinite(v) else round(float(v), 6) for v in self.F_s],
             "water": r(self.water), "palette": list(PALETTE), "tension_range": [lo, hi],
             "slack_N": SLACK_N, "views": {k: list(v) for k, v in VIEWS.items()},
-            "t": r(self.t), "A": r(self.rotation.reshape(-1, 9)), "O": r(self.origin),
-            "moving": r(self.moving.reshape(self.n_frames, -1)),
-            "T": r(self.tension, 3), "theta": r(self.theta, 3), "info": json_ready(self.info),
+            "t": f(self.t), "A": f(self.rotation.reshape(-1, 9)), "O": f(self.origin),
+            "moving": f(self.moving.reshape(self.n_frames, -1)),
+            "T": f(self.tension, 3), "theta": f(self.theta, 3), "info": json_ready(self.info),
         }
+
+
+def packed(x: Any) -> dict[str, Any]:
+    """An array as ``{"f32": base64 of little-endian float32, "shape": [...]}`` (NaN -> 0);
+    ``web/scene.js`` unpacks it into rows of a Float32Array."""
+    import base64
+
+    a = np.nan_to_num(np.asarray(x, dtype=float)).astype("<f4")
+    return {"f32": base64.b64encode(a.tobytes()).decode("ascii"), "shape": list(a.shape)}
 
 
 def tension_colour(value: float, lo: float, hi: float) -> str:

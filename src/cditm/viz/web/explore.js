@@ -97,6 +97,7 @@
   }
 
   function show(data) {
+    Object.keys(data.series).forEach(function (k) { data.series[k] = CditmScene.unpack(data.series[k]); });
     state.data = data;
     var name = view.viewName === "custom" ? null : view.viewName;
     view.setScene(data.scene);

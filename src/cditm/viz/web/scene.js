@@ -27,6 +27,24 @@
     ];
   }
 
+  /* An array packed by cditm.viz.scene.packed: rows (subarray views) of a Float32Array, or the
+     flat array itself for one dimension. Anything else is returned as it is. */
+  function unpack(x) {
+    if (!x || typeof x !== "object" || typeof x.f32 !== "string") { return x; }
+    var bytes = atob(x.f32), buf = new ArrayBuffer(bytes.length), u8 = new Uint8Array(buf);
+    for (var i = 0; i < bytes.length; i++) { u8[i] = bytes.charCodeAt(i); }
+    var flat = new Float32Array(buf);
+    if (x.shape.length < 2) { return flat; }
+    var width = flat.length / x.shape[0], rows = [];
+    for (var k = 0; k < x.shape[0]; k++) { rows.push(flat.subarray(k * width, (k + 1) * width)); }
+    return rows;
+  }
+
+  function unpackScene(scene) {
+    ["t", "A", "O", "moving", "T", "theta"].forEach(function (key) { scene[key] = unpack(scene[key]); });
+    return scene;
+  }
+
   function dot(r, p) { return r[0] * p[0] + r[1] * p[1] + r[2] * p[2]; }
 
   function tensionColour(scene, value) {
@@ -47,7 +65,7 @@
 
   /* Every point of every frame, inertial: Float64Array [frame][point][xyz]. */
   SceneView.prototype.setScene = function (scene) {
-    this.scene = scene;
+    this.scene = unpackScene(scene);
     var n = scene.t.length, body = scene.body, m = body.length;
     var r = scene.moving.length ? scene.moving[0].length / 3 : 0;
     this.nPoints = m + r;
@@ -296,5 +314,6 @@
     this.canvas.addEventListener("pointerup", function () { start = null; });
   };
 
-  global.CditmScene = { SceneView: SceneView, basis: basis, tensionColour: tensionColour };
+  global.CditmScene = { SceneView: SceneView, basis: basis, tensionColour: tensionColour,
+                        unpack: unpack };
 })(window);
