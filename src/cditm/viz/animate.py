@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
 import subprocess
 from dataclasses import dataclass
@@ -268,14 +269,12 @@ def html_document(scene: Scene, options: AnimationOptions, fps: float) -> str:
     data = scene.to_json()
     data |= {"fps": fps, "speed": options.speed, "view": options.view,
              "trail_s": options.trail_s}
-    page = web_asset("animation.html")
-    for key, value in (("/*SCENE_JS*/", web_asset("scene.js")),
-                       ("/*PLAYER_JS*/", web_asset("player.js")),
-                       ("/*STYLE_CSS*/", web_asset("style.css")),
-                       ("__SCENE_DATA__", _script_json(data)),
-                       ("__TITLE__", _escape(scene.title or "cditm animation"))):
-        page = page.replace(key, value)
-    return page
+    parts = {"/*SCENE_JS*/": web_asset("scene.js"), "/*PLAYER_JS*/": web_asset("player.js"),
+             "/*STYLE_CSS*/": web_asset("style.css"), "__SCENE_DATA__": _script_json(data),
+             "__TITLE__": _escape(scene.title or "cditm animation")}
+    # one pass: nothing inserted is searched again for a placeholder
+    pattern = re.compile("|".join(re.escape(key) for key in parts))
+    return pattern.sub(lambda m: parts[m.group(0)], web_asset("animation.html"))
 
 
 def _escape(text: str) -> str:

@@ -199,8 +199,8 @@ class Renderer:
         draw = ImageDraw.Draw(img)
         s = self.scene
         xy = self._xy[i]
-        for face, kind in s.faces:
-            if self._facing[i, s.faces.index((face, kind))]:
+        for j, (face, kind) in enumerate(s.faces):
+            if self._facing[i, j]:
                 draw.polygon([tuple(xy[j]) for j in face], fill=DECK if kind == "deck" else HULL,
                              outline=DECK_EDGE, width=k)
         self._trail(draw, i)
