@@ -1,5 +1,5 @@
 """Command line: ``cditm params | statics | simulate | seastates | size | sweep | paper |
-compare | validate``. Only wires the library together.
+compare | validate | animate | geometry | explore``. Only wires the library together.
 
 Every error the program raises on purpose is printed as one line, ``cditm: error: ...``, with
 exit code 2; a simulation that stops early exits with 3 after writing what it computed; Ctrl-C
@@ -20,7 +20,7 @@ import threading
 from collections.abc import Iterator, Sequence
 
 from cditm import __version__
-from cditm.cli import design, linear, run, studies
+from cditm.cli import design, linear, run, studies, viz
 from cditm.cli.common import (
     EXIT_ERROR,
     EXIT_INTERRUPTED,
@@ -31,7 +31,7 @@ from cditm.cli.common import (
 )
 from cditm.errors import CditmError, Terminated
 
-MODULES = (run, design, studies, linear)
+MODULES = (run, design, studies, linear, viz)
 COMMANDS = {name: fn for m in MODULES for name, fn in m.COMMANDS.items()}
 
 __all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_STOPPED", "EXIT_TERMINATED",
