@@ -172,6 +172,12 @@ def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypat
     monkeypatch.setattr(report, "write_figures", figures)
     monkeypatch.setattr(report, "render_markdown",
                         lambda run, figs, timing: "# new\n\n![fig](fig4_theta1y_amp.png)\n")
+    from cditm.studies import linear_study  # its section: left out of this test
+
+    monkeypatch.setattr(linear_study, "run_linear_study", lambda: None)
+    monkeypatch.setattr(linear_study, "write_figure",
+                        lambda linear, path: path.write_bytes(b"\x89PNG rao"))
+    monkeypatch.setattr(linear_study, "add_to_report", lambda md, linear, figure: md)
     (old_report / "report.md").chmod(0o600)
     _, info = report.write_paper_report(old_report)
     after = snapshot(old_report)

@@ -6,12 +6,20 @@ import argparse
 import sys
 from typing import Any
 
-from cditm.cli.common import add_config_options, load_config, print_json
+from cditm.cli.common import add_config_options, command_help, load_config, print_json
 
 
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
-    p = sub.add_parser("animate", help="animate a result file: GIF, MP4, HTML or VTK (.pvd)")
+    p = sub.add_parser("animate", help="animate a result file: GIF, MP4, HTML or VTK (.pvd)",
+                       **command_help([
+                           "cditm animate run.nc --out run.gif",
+                           "cditm animate run.nc --out run.mp4 --out run.html --view side",
+                           "cditm animate run.nc --out run.pvd --speed 2",
+                       ], "each --out (RUN.nc from cditm simulate --out RUN.nc): .gif, .mp4 (an "
+                          "ffmpeg: pip install 'cditm[video]'),"
+                          " .html (one self-contained file) or .pvd (with RUN_frames/*.vtp "
+                          "beside it); written atomically."))
     p.add_argument("result", metavar="RESULT.nc", help="a result file of 'cditm simulate --out'")
     p.add_argument("--out", action="append", default=[], metavar="FILE", required=True,
                    help="animation to write: .gif, .mp4, .html (self-contained, plays "
@@ -19,11 +27,20 @@ def register(sub: Any) -> None:
     add_animation_options(p)
 
     p = sub.add_parser("geometry", help="points, lengths and pre-tensions of the rest pose; "
-                                        "--plot draws a labelled 3-D sketch")
+                                        "--plot draws a labelled 3-D sketch", **command_help([
+        "cditm geometry",
+        "cditm geometry --plot rest.png",
+        "cditm geometry --mechanism rbts --json",
+    ], "--plot FILE (.png, .pdf or .svg), written atomically."))
     add_config_options(p)
     p.add_argument("--plot", metavar="FILE", help="sketch of the rest pose (.png, .pdf, .svg)")
 
-    p = sub.add_parser("explore", help="interactive explorer in the web browser (local only)")
+    p = sub.add_parser("explore", help="interactive explorer in the web browser (local only)",
+                       **command_help([
+                           "cditm explore",
+                           "cditm explore --port 8800 --open",
+                       ], "none: serves http://127.0.0.1:PORT/ until Ctrl-C (it listens on "
+                          "127.0.0.1 only and reads no file a request names)."))
     p.add_argument("--port", type=int, default=8765, metavar="N",
                    help="port on 127.0.0.1 (default 8765; 0: any free port)")
     p.add_argument("--open", action="store_true", help="open the page in the web browser")
