@@ -47,7 +47,7 @@ def _lines(result):
     anchors = [t.anchor for t in result.config.mechanism.taglines] if \
         result.config.mechanism.kind == "custom" else None
     if anchors is None:
-        from cditm.mechanism import resolve
+        from cditm.frames import resolve_mechanism as resolve
 
         anchors = resolve(result.config).anchors
     return [{"anchor": np.asarray(a, float), "F_s": float(f), "delta": float(d),

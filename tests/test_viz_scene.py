@@ -12,8 +12,9 @@ from cditm import Config
 from cditm.errors import ConfigError
 from cditm.excitation import RegularMotion, ShipMotion
 from cditm.frames import crane_geometry
+from cditm.frames import resolve_mechanism as resolve
 from cditm.kinematics import base_motion, inertial_points
-from cditm.mechanism import Mechanism, Tagline, resolve
+from cditm.mechanism import Mechanism, Tagline
 from cditm.viz.animate import frame_plan
 from cditm.viz.scene import (
     VIEWS,

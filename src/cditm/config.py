@@ -13,17 +13,16 @@ derive variants with :meth:`Config.replace`.
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 import numbers
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from cditm.errors import ConfigError
+from cditm.errors import ConfigError, unknown_name_message
+from cditm.fileinput import read_toml
 from cditm.mechanism import Mechanism, is_mechanism_parameter
 
 INF = math.inf
@@ -200,17 +199,6 @@ PARAMS: tuple[ParamSpec, ...] = (
 SPECS: dict[str, ParamSpec] = {p.name: p for p in PARAMS}
 SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(p.section for p in PARAMS))
 ANGLE_PARAMS = frozenset(p.name for p in PARAMS if p.unit in ("deg", "deg/s"))
-
-
-def unknown_name_message(name: str, known: Any, what: str = "parameter") -> str:
-    """One-line message for an unknown name, suggesting the nearest known one."""
-    known = list(known)
-    close = difflib.get_close_matches(name, known, n=1, cutoff=0.5)
-    if not close:
-        lowered = {k.lower(): k for k in known}
-        close = [lowered[name.lower()]] if name.lower() in lowered else []
-    hint = f"; did you mean '{close[0]}'?" if close else f"; known: {', '.join(known)}"
-    return f"unknown {what} {name!r}{hint}"
 
 
 @dataclass(frozen=True)
@@ -404,22 +392,6 @@ def _section_values(data: dict[str, Any], path: str) -> dict[str, Any]:
         if isinstance(value, str):
             values[name] = parse_value(name, value)
     return values
-
-
-def read_toml(path: str | Path) -> dict[str, Any]:
-    """Read a TOML file; malformed TOML raises :class:`ConfigError` saying where.
-
-    Only a regular file of at most :data:`cditm.fileinput.MAX_TOML_BYTES` is read (not a
-    device, FIFO or huge file).
-    """
-    from cditm.fileinput import MAX_TOML_BYTES, read_bounded_text
-
-    path = Path(path)
-    text = read_bounded_text(path, "config file", MAX_TOML_BYTES)
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"malformed TOML in {path}: {exc}") from None
 
 
 def load_toml(path: str | Path, run_sections: tuple[str, ...] = ("run", "sea")) -> Config:

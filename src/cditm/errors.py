@@ -6,6 +6,9 @@ is allowed; the CLI prints that line and exits with a non-zero code, never a tra
 
 from __future__ import annotations
 
+import difflib
+from typing import Any
+
 
 class CditmError(Exception):
     """Base class of every error cditm raises on purpose."""
@@ -29,3 +32,14 @@ class Terminated(BaseException):
     A ``BaseException``, like ``KeyboardInterrupt``: nothing that handles errors catches it,
     while ``finally`` blocks and :func:`cditm.output.atomic_path` remove partial files.
     """
+
+
+def unknown_name_message(name: str, known: Any, what: str = "parameter") -> str:
+    """One-line message for an unknown name, suggesting the nearest known one."""
+    known = list(known)
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.5)
+    if not close:
+        lowered = {k.lower(): k for k in known}
+        close = [lowered[name.lower()]] if name.lower() in lowered else []
+    hint = f"; did you mean '{close[0]}'?" if close else f"; known: {', '.join(known)}"
+    return f"unknown {what} {name!r}{hint}"

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import os
 import stat
+import tomllib
 from pathlib import Path
-from typing import BinaryIO
+from typing import Any, BinaryIO
 
 from cditm.errors import ConfigError
 
@@ -114,3 +115,17 @@ def read_bounded_text(path: str | Path, what: str, max_bytes: int,
     except UnicodeDecodeError as exc:
         raise ConfigError(f"{what} {path} is not {encoding.upper()} text "
                           f"(byte {exc.start}: {exc.reason})") from None
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """Read a TOML file; malformed TOML raises :class:`ConfigError` saying where.
+
+    Only a regular file of at most :data:`MAX_TOML_BYTES` is read (not a
+    device, FIFO or huge file).
+    """
+    path = Path(path)
+    text = read_bounded_text(path, "config file", MAX_TOML_BYTES)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"malformed TOML in {path}: {exc}") from None

@@ -15,10 +15,12 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from cditm.config import Config
+from cditm.mechanism import CDITM_LENGTH_NAMES, CDITM_NAMES, RBTS_NAMES
 
 AXES = ("x", "y", "z")
 
@@ -175,3 +177,66 @@ def _crane_geometry(values: tuple[float, ...]) -> CraneGeometry:
     for value in points.values():
         value.flags.writeable = False
     return CraneGeometry(**points, slew=math.radians(g["theta2z"]))
+
+
+@dataclass(frozen=True)
+class MechanismGeometry:
+    """A mechanism resolved against a crane geometry (what the statics and dynamics need).
+
+    Attributes
+    ----------
+    kind : str
+        The mechanism kind.
+    names : tuple of str
+        Tagline labels, in order.
+    length_names : tuple of str
+        Output names of the tagline lengths (``L_PF, L_PN, L_PS`` for the CDITM, ``L1..`` else).
+    anchors : ndarray, shape (n, 3)
+        Anchor points, crane frame [m].
+    attach : ndarray, shape (n,)
+        Attachment distance above the payload along the hoist [m].
+    F_s, delta : ndarray, shape (n,)
+        Given pre-tensions and band half-widths [N]; NaN where the statics must derive them.
+    """
+
+    kind: str
+    names: tuple[str, ...]
+    length_names: tuple[str, ...]
+    anchors: np.ndarray
+    attach: np.ndarray
+    F_s: np.ndarray
+    delta: np.ndarray
+
+    @property
+    def n_lines(self) -> int:
+        return len(self.names)
+
+
+def _nan_if_none(values: Any) -> np.ndarray:
+    return np.array([np.nan if v is None else float(v) for v in values])
+
+
+def resolve_mechanism(config: Config) -> MechanismGeometry:
+    """The configuration's mechanism as anchor points and given tensions (crane frame)."""
+    mech = config.mechanism
+    if mech.kind == "cditm":
+        geo = crane_geometry(config)
+        return MechanismGeometry(
+            "cditm", CDITM_NAMES, CDITM_LENGTH_NAMES, geo.anchors, np.zeros(3),
+            _nan_if_none((config.F1s, config.F2s, config.F3s)),
+            _nan_if_none((config.delta1, config.delta2, config.delta3)))
+    if mech.kind == "rbts":
+        jib, lateral = jib_axes(config)
+        base = mech.rbts_station * jib
+        anchors = np.stack([base + mech.rbts_lateral * lateral, base - mech.rbts_lateral * lateral])
+        two = np.ones(2)
+        return MechanismGeometry("rbts", RBTS_NAMES, ("L1", "L2"), anchors,
+                                 mech.rbts_attach * two, mech.rbts_F_s * two,
+                                 mech.rbts_delta * two)
+    lines = mech.taglines
+    n = len(lines)
+    return MechanismGeometry(
+        mech.kind, tuple(t.name for t in lines), tuple(f"L{k + 1}" for k in range(n)),
+        np.array([t.anchor for t in lines], dtype=float).reshape(n, 3),
+        np.array([t.attach for t in lines], dtype=float),
+        _nan_if_none(t.F_s for t in lines), _nan_if_none(t.delta for t in lines))

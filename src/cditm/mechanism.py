@@ -1,8 +1,9 @@
 """Tagline mechanisms as data: the CDITM, a rider-block tagline system, none, or any taglines.
 
 A :class:`Mechanism` says where each tagline is anchored on the crane, where it grips the hoist
-line and how hard it is pre-tensioned; :func:`resolve` turns it, with a configuration's crane
-geometry, into the anchor points the dynamics needs (docs/model.md, "Mechanisms").
+line and how hard it is pre-tensioned; :func:`cditm.frames.resolve_mechanism` turns it, with a
+configuration's crane geometry, into the anchor points the dynamics needs (docs/model.md
+section 7).
 
 Kinds
 -----
@@ -45,9 +46,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from cditm.errors import ConfigError
+from cditm.errors import ConfigError, unknown_name_message
+from cditm.fileinput import read_toml
 
 KINDS = ("cditm", "rbts", "none", "custom")
 MAX_TAGLINES = 8
@@ -261,8 +261,6 @@ class Mechanism:
         known = {"kind", "tagline", *RBTS_PARAMS}
         for key in data:
             if key not in known:
-                from cditm.config import unknown_name_message
-
                 raise ConfigError(f"{where}: " + unknown_name_message(key, sorted(known),
                                                                        "mechanism setting"))
         kind = data.get("kind", "cditm")
@@ -284,8 +282,6 @@ def _tagline_from(data: Any, k: int) -> Tagline:
         raise ConfigError(f"[[mechanism.tagline]] number {k + 1} must be a table")
     for key in data:
         if key not in TAGLINE_FIELDS:
-            from cditm.config import unknown_name_message
-
             raise ConfigError(f"[[mechanism.tagline]] number {k + 1}: "
                               + unknown_name_message(key, TAGLINE_FIELDS, "tagline setting"))
     if "anchor" not in data:
@@ -309,74 +305,7 @@ def load_mechanism(source: str | Path) -> Mechanism:
                           "[[mechanism.tagline]] tables")
     if not text.lower().endswith(".toml"):
         raise ConfigError(f"--mechanism {text!r}: give cditm, rbts, none or a FILE.toml")
-    from cditm.config import read_toml
-
     data = read_toml(text)
     if "mechanism" not in data:
         raise ConfigError(f"{text}: no [mechanism] section")
     return Mechanism.from_dict(data["mechanism"], f"{text}: [mechanism]")
-
-
-@dataclass(frozen=True)
-class MechanismGeometry:
-    """A mechanism resolved against a crane geometry (what the statics and dynamics need).
-
-    Attributes
-    ----------
-    kind : str
-        The mechanism kind.
-    names : tuple of str
-        Tagline labels, in order.
-    length_names : tuple of str
-        Output names of the tagline lengths (``L_PF, L_PN, L_PS`` for the CDITM, ``L1..`` else).
-    anchors : ndarray, shape (n, 3)
-        Anchor points, crane frame [m].
-    attach : ndarray, shape (n,)
-        Attachment distance above the payload along the hoist [m].
-    F_s, delta : ndarray, shape (n,)
-        Given pre-tensions and band half-widths [N]; NaN where the statics must derive them.
-    """
-
-    kind: str
-    names: tuple[str, ...]
-    length_names: tuple[str, ...]
-    anchors: np.ndarray
-    attach: np.ndarray
-    F_s: np.ndarray
-    delta: np.ndarray
-
-    @property
-    def n_lines(self) -> int:
-        return len(self.names)
-
-
-def _nan_if_none(values: Any) -> np.ndarray:
-    return np.array([np.nan if v is None else float(v) for v in values])
-
-
-def resolve(config: Any) -> MechanismGeometry:
-    """The configuration's mechanism as anchor points and given tensions (crane frame)."""
-    from cditm.frames import crane_geometry, jib_axes
-
-    mech: Mechanism = config.mechanism
-    if mech.kind == "cditm":
-        geo = crane_geometry(config)
-        return MechanismGeometry(
-            "cditm", CDITM_NAMES, CDITM_LENGTH_NAMES, geo.anchors, np.zeros(3),
-            _nan_if_none((config.F1s, config.F2s, config.F3s)),
-            _nan_if_none((config.delta1, config.delta2, config.delta3)))
-    if mech.kind == "rbts":
-        jib, lateral = jib_axes(config)
-        base = mech.rbts_station * jib
-        anchors = np.stack([base + mech.rbts_lateral * lateral, base - mech.rbts_lateral * lateral])
-        two = np.ones(2)
-        return MechanismGeometry("rbts", RBTS_NAMES, ("L1", "L2"), anchors,
-                                 mech.rbts_attach * two, mech.rbts_F_s * two,
-                                 mech.rbts_delta * two)
-    lines = mech.taglines
-    n = len(lines)
-    return MechanismGeometry(
-        mech.kind, tuple(t.name for t in lines), tuple(f"L{k + 1}" for k in range(n)),
-        np.array([t.anchor for t in lines], dtype=float).reshape(n, 3),
-        np.array([t.attach for t in lines], dtype=float),
-        _nan_if_none(t.F_s for t in lines), _nan_if_none(t.delta for t in lines))

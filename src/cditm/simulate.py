@@ -31,10 +31,10 @@ from cditm.core.layout import (
 )
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation, RegularMotion
-from cditm.frames import crane_geometry, rot
+from cditm.frames import MechanismGeometry, crane_geometry, resolve_mechanism, rot
 from cditm.kinematics import swing_angles, swing_unit_vector
 from cditm.laws import TensionLaw, make_law
-from cditm.mechanism import Mechanism, MechanismGeometry, load_mechanism, resolve
+from cditm.mechanism import Mechanism, load_mechanism
 from cditm.results import OPTIONAL, VARIABLES, SimulationResult, tension_names
 from cditm.solvers import SCIPY_METHODS, Problem, Trajectory, solve_rk4, solve_scipy
 from cditm.statics import Statics, solve_statics
@@ -99,7 +99,7 @@ def build_problem(
     for name, value in (("psi_o_limit", psi_o_limit_deg), ("psi_i_limit", psi_i_limit_deg)):
         if not 0.0 < value < 90.0:
             raise ConfigError(f"{name}={value!r} deg must be in (0, 90) deg")
-    geo = resolve(config)
+    geo = resolve_mechanism(config)
     statics = solve_statics(config) if law.uses_taglines and geo.n_lines else None
     crane = crane_geometry(config)
     ship_points = np.ascontiguousarray(crane.to_ship(np.vstack([crane.D[None, :],

@@ -32,8 +32,7 @@ import numpy as np
 
 from cditm.config import Config
 from cditm.errors import StaticsError
-from cditm.frames import GEOMETRY_PARAMS, crane_geometry
-from cditm.mechanism import MechanismGeometry, resolve
+from cditm.frames import GEOMETRY_PARAMS, MechanismGeometry, crane_geometry, resolve_mechanism
 
 TAGLINES = ("I", "II", "III")  # the CDITM's taglines
 BALANCE_TOL = 1e-9  # relative to the payload weight: below this the pre-tensions balance
@@ -306,7 +305,7 @@ def _solve_statics(values: tuple, mechanism: Any) -> Statics:
 
 
 def _statics(config: Config) -> Statics:
-    geo = resolve(config)
+    geo = resolve_mechanism(config)
     d = crane_geometry(config).D
     length = config.L_PD
     n_lines = geo.n_lines

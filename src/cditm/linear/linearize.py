@@ -84,11 +84,11 @@ from cditm.core.layout import (
     obs_width,
 )
 from cditm.errors import ConfigError
-from cditm.frames import crane_geometry, rot
+from cditm.frames import crane_geometry, resolve_mechanism, rot
 from cditm.kinematics import swing_angles, swing_unit_vector
 from cditm.laws import TensionLaw, make_law
 from cditm.linear.kinematics import base_row
-from cditm.mechanism import Mechanism, resolve
+from cditm.mechanism import Mechanism
 from cditm.results import tension_names
 from cditm.simulate import _lengths_at, tagline_table, with_mechanism
 from cditm.statics import solve_statics
@@ -497,7 +497,7 @@ def _state_name(pt: _Point, index: int) -> str:
 
 def _operating_point(config: Config, law: TensionLaw) -> tuple[_Point, Any, Any]:
     """The rest pose and the kernel arrays (as :func:`cditm.simulate.build_problem`)."""
-    geo = resolve(config)
+    geo = resolve_mechanism(config)
     statics = solve_statics(config) if law.uses_taglines and geo.n_lines else None
     crane = crane_geometry(config)
     ship_points = np.ascontiguousarray(crane.to_ship(np.vstack([crane.D[None, :],

@@ -27,9 +27,9 @@ import numpy as np
 
 from cditm.config import SPECS, Config
 from cditm.errors import ConfigError
-from cditm.frames import crane_geometry, jib_axes, rot
+from cditm.frames import crane_geometry, jib_axes, resolve_mechanism, rot
 from cditm.kinematics import swing_unit_vector
-from cditm.mechanism import Mechanism, resolve
+from cditm.mechanism import Mechanism
 
 #: a tagline at or below this tension [N] is drawn slack
 SLACK_N = 1e-3
@@ -237,12 +237,12 @@ def _crane_points(config: Config) -> tuple[dict[str, np.ndarray], list[tuple[str
         segs += [("E", "F", "knuckle"), ("H", "M", "knuckle"), ("M", "N", "knuckle"),
                  ("H", "R", "knuckle"), ("R", "S", "knuckle")]
     elif mech.kind == "rbts":
-        anchors = resolve(config).anchors
+        anchors = resolve_mechanism(config).anchors
         pts |= {"W": mech.rbts_station * jib, "R1": anchors[0], "R2": anchors[1]}
         reach.append(mech.rbts_station)
         segs += [("W", "R1", "bracket"), ("W", "R2", "bracket")]
     elif mech.kind == "custom":
-        mg = resolve(config)
+        mg = resolve_mechanism(config)
         for name, anchor in zip(mg.names, mg.anchors, strict=True):
             # a strut from the nearest point of the main jib to the anchor
             s = float(np.clip(anchor @ jib, 0.0, max(reach)))
@@ -349,7 +349,7 @@ def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
     payload = np.asarray(payload, dtype=float).reshape(n, 3)
     rotation = ship_to_inertial(np.radians(angles_deg))
     body, body_names, struct, water = _body(config)
-    mg = resolve(config)
+    mg = resolve_mechanism(config)
     k = mg.n_lines
     grips, moving_names = _grips(config, mg.names, mg.attach)
     # rider blocks: on the hoist line, attach above P toward the jib tip D
@@ -533,7 +533,7 @@ def rest_scene(config: Config, title: str = "") -> Scene:
     crane = crane_geometry(config)
     pose = (0.0, 0.0)
     tension = None
-    mg = resolve(config)
+    mg = resolve_mechanism(config)
     if mg.n_lines:
         st = solve_statics(config)
         pose = st.rest_pose

@@ -15,8 +15,7 @@ from typing import Any
 import numpy as np
 
 from cditm.config import Config
-from cditm.frames import crane_geometry, rot
-from cditm.mechanism import resolve
+from cditm.frames import crane_geometry, resolve_mechanism, rot
 from cditm.viz.scene import Scene, rest_scene
 
 MEANING = {
@@ -72,7 +71,7 @@ def rest_geometry(config: Config) -> dict[str, Any]:
                     "rbts_attach": mech.rbts_attach}
     out: dict[str, Any] = {"mechanism": mech.kind, "frame": "crane x2y2z2, origin O2 [m]",
                            "points": points, "lengths": lengths, "taglines": []}
-    mg = resolve(config)
+    mg = resolve_mechanism(config)
     if mg.n_lines:
         from cditm.statics import solve_statics
 
