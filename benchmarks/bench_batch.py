@@ -1,13 +1,23 @@
-"""Batch speed and memory: the 100-case sweep, cost against duration, peak memory.
+"""Batch speed and memory: the 100-case sweep, scaling in the number of cases, Dask, memory.
 
 Prints a table (or JSON with ``--json``):
+
 - a 100-case sweep (10 roll amplitudes x 10 pre-tensions, damping law, 30 s each) with 1 and 2
-  workers on the thread and process backends (and Dask's local cluster with ``--dask``);
-- the cost of one run against simulated duration (10, 100, 1000 s), with the cost per simulated
-  second, which must stay flat (linear growth);
-- peak memory (tracemalloc, Python + NumPy allocations) of a 1000-s run and of the sweep, with
-  and without the time series.
-Usage: ``python benchmarks/bench_batch.py [--json] [--dask]``.
+  workers on the thread and process backends;
+- cases per second of a metrics-only batch (``keep_series=False``, threads, 2 workers) at 1,000
+  and 10,000 cases, the two sizes interleaved and the best of ``--repeat`` rounds taken, with
+  their ratio (1.0: cost linear in the number of cases);
+- peak memory (tracemalloc: Python and NumPy allocations) of a metrics-only batch of 1,000 and
+  10,000 cases, beside the size of the Dataset it returns (what must grow with the cases);
+- with ``--dask``: 100 and 1,000 metrics-only cases on a Dask local cluster of 1 and 2
+  workers inside one :func:`cditm.batch.dask_session` (cluster start and the first, cold call
+  shown apart; ratio: speed-up over 1 worker), and the old way, a cluster started for the
+  call;
+- the cost of one run against simulated duration (10, 100, 1000 s), which must stay flat;
+- peak memory of a 1000-s run and of the 100-case sweep with and without the time series.
+
+Usage: ``python benchmarks/bench_batch.py [--json] [--dask] [--repeat N] [--quick]``
+(``--quick``: 300 and 3,000 cases instead of 1,000 and 10,000).
 """
 
 from __future__ import annotations
@@ -15,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 import tracemalloc
 
 import numpy as np
@@ -28,34 +39,102 @@ def _time(fn, repeat: int = 3) -> float:
     return best_and_median(fn, repeat)[0]
 
 
-def _peak_mb(fn) -> float:
+def _peak_mb(fn) -> tuple[float, object]:
     tracemalloc.start()
-    fn()
+    out = fn()
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    return peak / 2**20
+    return peak / 2**20, out
+
+
+def _cases(n: int) -> list:
+    """``n`` distinct cases: 10 roll amplitudes x ``n / 10`` pre-tensions (n a multiple of 10)."""
+    cases = grid(theta1y_amp=list(np.linspace(2.0, 8.0, 10)),
+                 F1s=list(np.linspace(25.0, 54.0, n // 10)))
+    assert len(cases) == n
+    return cases
+
+
+def _scaling(sizes: tuple[int, int], repeat: int) -> list[dict]:
+    """Cases/s of a metrics-only thread batch at two sizes, interleaved, best of ``repeat``."""
+    cases = {n: _cases(n) for n in sizes}
+    best = dict.fromkeys(sizes, 0.0)
+    for _ in range(repeat):
+        for n in sizes:
+            t0 = time.perf_counter()
+            ds = simulate_many(cases[n], workers=2, keep_series=False, progress=False)
+            rate = n / (time.perf_counter() - t0)
+            assert int((ds["status"].values == 0).sum()) == n
+            best[n] = max(best[n], rate)
+    small = sizes[0]
+    rows = [{"what": f"metrics-only batch, threads x2, {n:,} cases", "value": best[n],
+             "unit": "case/s", "ratio": best[n] / best[small]} for n in sizes]
+    rows[-1]["what"] += f" (ratio to {small:,})"
+    for n in sizes:
+        peak, ds = _peak_mb(lambda n=n: simulate_many(cases[n], workers=2, keep_series=False,
+                                                      progress=False))
+        size = ds.nbytes / 2**20
+        rows.append({"what": f"peak memory, metrics-only batch of {n:,} cases", "value": peak,
+                     "unit": "MiB", "ratio": None})
+        rows.append({"what": f"  of which the returned Dataset ({n:,} cases)", "value": size,
+                     "unit": "MiB", "ratio": None})
+        rows.append({"what": f"  the rest, per 1,000 cases ({n:,} cases)",
+                     "value": (peak - size) * 1000 / n, "unit": "MiB", "ratio": None})
+    return rows
+
+
+def _dask(cases: list, big: list) -> list[dict]:
+    """The sweep on Dask: one session of 1 and of 2 workers, and a cluster per call."""
+    from cditm import batch
+
+    rows: list[dict] = []
+    base: dict[int, float] = {}
+    for workers in (1, 2):
+        t0 = time.perf_counter()
+        with batch.dask_session(workers=workers) as client:
+            start = time.perf_counter() - t0
+            first = _time(lambda c=client: simulate_many(cases, client=c, progress=False),
+                          repeat=1)
+            rows += [
+                {"what": f"dask session, {workers} worker(s): cluster start", "value": start,
+                 "unit": "s", "ratio": None},
+                {"what": f"  first (cold) 100-case call, {workers} worker(s)", "value": first,
+                 "unit": "s", "ratio": None},
+            ]
+            for what in (cases, big):
+                wall = _time(lambda c=client, w=what: simulate_many(
+                    w, client=c, progress=False, keep_series=False), repeat=3)
+                base.setdefault(len(what), wall)
+                rows.append({"what": f"  {len(what):,}-case batch, warm, {workers} worker(s)",
+                             "value": wall, "unit": "s", "ratio": base[len(what)] / wall})
+    wall = _time(lambda: simulate_many(cases, backend="dask", workers=2, progress=False),
+                 repeat=1)
+    rows.append({"what": "dask, cluster started for the call, 2 workers (100 cases)",
+                 "value": wall, "unit": "s", "ratio": None})
+    return rows
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--dask", action="store_true", help="also time Dask's LocalCluster")
+    ap.add_argument("--repeat", type=int, default=3, help="rounds of the scaling measurement")
+    ap.add_argument("--quick", action="store_true", help="300 and 3,000 cases for the scaling")
     args = ap.parse_args()
 
-    cases = grid(theta1y_amp=list(np.linspace(2.0, 8.0, 10)),
-                 F1s=list(np.linspace(25.0, 54.0, 10)))
+    cases = _cases(100)
     cditm.simulate()  # warm the compiled kernels
     rows: list[dict] = []
-    sweeps = [("threads", 1), ("threads", 2), ("processes", 2)]
-    if args.dask:
-        sweeps.append(("dask", 2))
     base = None
-    for backend, workers in sweeps:
+    for backend, workers in [("threads", 1), ("threads", 2), ("processes", 2)]:
         wall = _time(lambda b=backend, w=workers: simulate_many(cases, backend=b, workers=w),
-                     repeat=1 if backend in ("processes", "dask") else 3)
+                     repeat=1 if backend == "processes" else 3)
         base = base or wall
         rows.append({"what": f"100-case sweep, {backend}, {workers} worker(s)",
                      "value": wall, "unit": "s", "ratio": base / wall})
+    rows += _scaling((300, 3000) if args.quick else (1000, 10000), args.repeat)
+    if args.dask:
+        rows += _dask(cases, _cases(1000))
     single = _time(lambda: cditm.simulate(), repeat=20)
     rows.append({"what": "one default 30-s run", "value": 1e3 * single, "unit": "ms",
                  "ratio": None})
@@ -67,21 +146,22 @@ def main() -> int:
         rows.append({"what": f"run of {t_end:g} s: ms per simulated s", "value": cost,
                      "unit": "ms/s", "ratio": cost / per_second})
     rows.append({"what": "peak memory, one 1000-s run",
-                 "value": _peak_mb(lambda: cditm.simulate(t_end=1000.0)), "unit": "MiB",
+                 "value": _peak_mb(lambda: cditm.simulate(t_end=1000.0))[0], "unit": "MiB",
                  "ratio": None})
     rows.append({"what": "peak memory, 100-case sweep with series",
-                 "value": _peak_mb(lambda: simulate_many(cases, workers=2)), "unit": "MiB",
+                 "value": _peak_mb(lambda: simulate_many(cases, workers=2))[0], "unit": "MiB",
                  "ratio": None})
     rows.append({"what": "peak memory, 100-case sweep metrics only",
-                 "value": _peak_mb(lambda: simulate_many(cases, workers=2, keep_series=False)),
+                 "value": _peak_mb(lambda: simulate_many(cases, workers=2,
+                                                         keep_series=False))[0],
                  "unit": "MiB", "ratio": None})
     if args.json:
         print(json.dumps(rows, indent=2))
         return 0
-    print(f"{'what':<48}{'value':>12} {'unit':<6}{'ratio':>8}")
+    print(f"{'what':<58}{'value':>12} {'unit':<7}{'ratio':>8}")
     for r in rows:
         ratio = "" if r["ratio"] is None else f"{r['ratio']:.2f}"
-        print(f"{r['what']:<48}{r['value']:>12.3f} {r['unit']:<6}{ratio:>8}")
+        print(f"{r['what']:<58}{r['value']:>12.3f} {r['unit']:<7}{ratio:>8}")
     return 0
 
 

@@ -3,9 +3,19 @@
 :func:`simulate_many` runs a list of :class:`Case` (or plain configurations) and returns one
 ``xarray.Dataset`` with a ``case`` dimension: the varied parameters as coordinates, the summary
 metrics of every case, and (unless ``keep_series=False``) the time series on ``(case, t)``.
-Each case runs exactly the code of :func:`cditm.simulate`, so a batch gives bit-for-bit the
-results of single runs. A case that raises is recorded with its parameters and message; the
-other cases are kept. An interrupted batch (Ctrl-C) returns what finished, marked.
+:func:`run_batch` does the same without xarray and returns the columns as NumPy arrays (a
+:class:`BatchResult`). Each case runs exactly the code of :func:`cditm.simulate`, so a batch
+gives bit-for-bit the results of single runs. A case that raises is recorded with its
+parameters and message; the other cases are kept. An interrupted batch (Ctrl-C) returns what
+finished, marked.
+
+Cases with the same inputs run once: the same configuration, law and ship motion, where a law
+without taglines (``none``) ignores the tension and winch parameters it does not declare (a
+sweep of ``F1s`` runs the no-CDITM case once). ``attrs["runs"]`` counts the simulations made.
+
+Cost is linear in the number of cases: at most a few tasks per worker are in flight at any
+time (submitted as others finish), so memory stays flat and Ctrl-C returns at once; the
+metrics of a finished case go straight into preallocated columns.
 
 Backends
 --------
@@ -14,18 +24,33 @@ Backends
 ``processes``
     A local process pool (``concurrent.futures``), for laws or excitations that hold the GIL.
 ``dask``
-    ``client=`` a ``distributed.Client`` or a scheduler address; without one, a local cluster
-    of processes is started for the call. Needs the ``dask`` extra.
+    ``client=`` a ``distributed.Client`` or a scheduler address. Without one, inside a
+    :func:`dask_session` its client is used; otherwise a local cluster of processes is started
+    for the call (seconds: start a session to pay that once). Needs the ``dask`` extra.
+
+A Dask local cluster starts its workers as new processes that import the main script again, so
+a plain script that starts one (a :func:`dask_session`, or ``backend="dask"`` without a client)
+must do so under the ``if __name__ == "__main__":`` guard, as for ``multiprocessing``::
+
+    from cditm.batch import dask_session, grid, simulate_many
+
+    if __name__ == "__main__":
+        cases = grid(theta1y_amp=[4, 6, 8], F1s=[25, 40, 54])
+        with dask_session(workers=2) as client:     # one cluster start for both calls
+            ds = simulate_many(cases, client=client)
+            ds2 = simulate_many(cases, client=client, law="none")
 """
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import itertools
 import os
 import re
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass, field
 from typing import Any
@@ -34,14 +59,27 @@ import numpy as np
 
 from cditm.config import SPECS, Config, unknown_name_message
 from cditm.errors import CditmError, ConfigError, SimulationError
-from cditm.excitation import Excitation
-from cditm.laws import law_names
+from cditm.excitation import Excitation, RegularMotion
+from cditm.laws import law_names, make_law
 from cditm.results import SWING
 from cditm.simulate import simulate
 
 BACKENDS = ("threads", "processes", "dask")
 STATUS_ERROR = -1
 STATUS_NOT_RUN = -2
+#: Tasks in flight per worker (the rest wait in the iterator, not in the executor's queue).
+IN_FLIGHT_PER_WORKER = 4
+#: Parameters a law without taglines never reads unless it declares them: the statics' and
+#: the tension laws' (TOML sections ``[tension]`` and ``[winch]``).
+TAGLINE_PARAMS = tuple(p.name for p in SPECS.values() if p.section in ("tension", "winch"))
+#: Parameters of the regular ship motion (TOML section ``[ship]``): read only to make the
+#: motion when a case gives none.
+SHIP_PARAMS = tuple(p.name for p in SPECS.values() if p.section == "ship")
+_FIXED_METRICS = (*(f"{s}_{k}" for s in SWING for k in ("max", "min", "range", "rms")),
+                  "hoist_tension_min", "hoist_tension_max")
+
+_SESSION: contextvars.ContextVar[Any] = contextvars.ContextVar("cditm_dask_session",
+                                                                default=None)
 
 
 @dataclass(frozen=True)
@@ -103,6 +141,11 @@ class _Outcome:
     series: dict[str, np.ndarray] | None
     t: np.ndarray | None
     units: dict[str, tuple[str, str]] | None = None
+    error: str | None = None  # the error without the case's parameters (shared duplicates)
+
+
+def _where(index: int, case: Case) -> str:
+    return ", ".join(f"{k}={v}" for k, v in case.labels.items()) or f"case {index}"
 
 
 def run_case(index: int, case: Case, options: dict[str, Any],
@@ -114,13 +157,177 @@ def run_case(index: int, case: Case, options: dict[str, Any],
     try:
         result = simulate(case.config, law=law, excitation=excitation, **opts)
     except Exception as exc:
-        where = ", ".join(f"{k}={v}" for k, v in case.labels.items()) or f"case {index}"
-        kind = "" if isinstance(exc, CditmError) else f"{type(exc).__name__}: "
-        return _Outcome(index, STATUS_ERROR, f"{where}: {kind}{exc}", {}, None, None)
+        error = ("" if isinstance(exc, CditmError) else f"{type(exc).__name__}: ") + str(exc)
+        return _Outcome(index, STATUS_ERROR, f"{_where(index, case)}: {error}", {}, None, None,
+                        error=error)
     series = dict(result.data) if keep_series else None
     return _Outcome(index, result.status, result.message, result.metrics().row(), series,
                     result.t if keep_series else None,
                     {n: result.units[n] for n in result.data} if keep_series else None)
+
+
+def _run_tasks(tasks: list[tuple[int, Case, bool]], options: dict[str, Any]) -> list[_Outcome]:
+    """One submitted task: a few cases run one after the other (fewer round trips)."""
+    return [run_case(i, case, options, keep) for i, case, keep in tasks]
+
+
+# ---------------------------------------------------------------------------------------
+# the result
+
+
+class BatchResult:
+    """What a batch computed, as NumPy columns (:func:`run_batch`; xarray-free).
+
+    Attributes
+    ----------
+    cases : list of Case
+        The cases, in order.
+    status : ndarray of int
+        Per case: 0 finished, > 0 stopped early, -1 error, -2 not run.
+    message : list of str
+        Per case: what happened.
+    metrics : dict of str to ndarray
+        Per-case metrics (``psi_i_max``, ..., ``T2_min``, a law's extras), NaN where a case
+        has no value; the fixed swing and hoist columns first, then the others in the order
+        the cases first give them.
+    info : dict
+        ``backend``, ``workers``, ``wall_time_s``, ``interrupted`` (0/1), ``runs``
+        (simulations made: duplicates share one).
+    """
+
+    def __init__(self, cases: list[Case], options: dict[str, Any]) -> None:
+        n = len(cases)
+        self.cases = cases
+        self.options = options
+        self.status = np.full(n, STATUS_NOT_RUN, dtype=np.int64)
+        self.message = ["not run (batch interrupted)"] * n
+        self._columns: dict[str, np.ndarray] = {name: np.full(n, np.nan)
+                                                for name in _FIXED_METRICS}
+        self._first: dict[str, tuple[int, int]] = {}  # column -> (first case, position)
+        self._series: dict[int, tuple[np.ndarray, dict[str, np.ndarray],
+                                      dict[str, tuple[str, str]]]] = {}
+        self.info: dict[str, Any] = {}
+
+    def __len__(self) -> int:
+        return len(self.cases)
+
+    def add(self, out: _Outcome, members: Sequence[int], keep: Sequence[bool]) -> None:
+        """Store the outcome of one run for every case in ``members`` (its duplicates)."""
+        for pos, (name, value) in enumerate(out.metrics.items()):
+            col = self._columns.get(name)
+            if col is None:
+                col = self._columns[name] = np.full(len(self.cases), np.nan)
+            col[list(members)] = value
+            if name not in _FIXED_METRICS and (out.index, pos) < self._first.get(name, (
+                    sys.maxsize, 0)):
+                self._first[name] = (out.index, pos)
+        for j in members:
+            self.status[j] = out.status
+            self.message[j] = (out.message if out.error is None or j == out.index
+                               else f"{_where(j, self.cases[j])}: {out.error}")
+            if keep[j] and out.series is not None:
+                self._series[j] = (out.t, out.series, out.units or {})
+
+    @property
+    def metrics(self) -> dict[str, np.ndarray]:
+        rest = sorted(self._first, key=self._first.__getitem__)
+        return {name: self._columns[name] for name in (*_FIXED_METRICS, *rest)}
+
+    def series(self, i: int) -> dict[str, np.ndarray] | None:
+        """The time series of case ``i`` (``None`` when not kept or not run)."""
+        entry = self._series.get(i)
+        return None if entry is None else entry[1]
+
+    def t(self, i: int) -> np.ndarray | None:
+        """The output times of case ``i`` [s] (``None`` when its series are not kept)."""
+        entry = self._series.get(i)
+        return None if entry is None else entry[0]
+
+    @property
+    def t_full(self) -> np.ndarray | None:
+        """The longest output times of the kept series [s] (the Dataset's ``t``)."""
+        kept = [self._series[i][0] for i in sorted(self._series)]
+        return max(kept, key=len) if kept else None
+
+    def padded_series(self, i: int, names: Sequence[str]) -> dict[str, np.ndarray]:
+        """Case ``i``'s series among ``names`` that the batch kept, NaN-padded to
+        :attr:`t_full` (the Dataset's rows); NaN rows where case ``i`` has none."""
+        kept = dict.fromkeys(k for j in sorted(self._series) for k in self._series[j][1])
+        t_full = self.t_full
+        own = self.series(i) or {}
+        out = {}
+        for name in names:
+            if name in kept and t_full is not None:
+                row = np.full(t_full.size, np.nan)
+                values = own.get(name)
+                if values is not None:
+                    row[:values.size] = values
+                out[name] = row
+        return out
+
+    def require_complete(self, what: str) -> None:
+        """As :func:`require_complete`."""
+        if self.info.get("interrupted"):
+            raise KeyboardInterrupt
+        failed = np.flatnonzero(self.status == STATUS_ERROR)
+        if failed.size:
+            raise SimulationError(f"{what}: {self.message[failed[0]]}")
+
+    def to_dataset(self) -> Any:
+        """The ``xarray.Dataset`` of :func:`simulate_many`."""
+        import json
+
+        import xarray as xr
+
+        from cditm.results import package_version
+
+        data: dict[str, Any] = {name: ("case", values, {"units": _metric_unit(name)})
+                                for name, values in self.metrics.items()}
+        data["status"] = ("case", self.status, {"meaning": "0 finished, >0 stopped early, "
+                                                           "-1 error, -2 not run"})
+        data["message"] = ("case", np.array(self.message, dtype=str))
+        coords = {"case": np.arange(len(self.cases)), **self._label_coords()}
+        if self._series:
+            series, t_full = self._series_blocks()
+            data |= series
+            coords["t"] = ("t", t_full, {"units": "s"})
+        ds = xr.Dataset(data, coords=coords)
+        ds.attrs.update({
+            "title": "cditm batch of simulations",
+            "cditm_version": package_version(),
+            "options": json.dumps({k: v for k, v in self.options.items()
+                                   if k != "excitation"}),
+            "first_config": json.dumps(self.cases[0].config.as_dict()),
+            **self.info,
+        })
+        return ds
+
+    def _label_coords(self) -> dict[str, Any]:
+        names = dict.fromkeys(k for c in self.cases for k in c.labels)
+        coords = {}
+        for name in names:
+            values = [c.labels.get(name) for c in self.cases]
+            unit = SPECS[name].unit if name in SPECS else ""
+            coords[name] = ("case", np.array(values), {"units": unit})
+        return coords
+
+    def _series_blocks(self) -> tuple[dict[str, Any], np.ndarray]:
+        """Dense ``(case, t)`` blocks of the kept series (NaN where a case has none)."""
+        kept = [self._series[i] for i in sorted(self._series)]
+        t_full = max((t for t, _, _ in kept), key=len)
+        # the union over cases: a batch of several laws keeps each law's own series
+        names = dict.fromkeys(k for _, s, _ in kept for k in s)
+        units = {k: v for _, _, u in kept for k, v in u.items()}
+        data = {}
+        for name in names:
+            block = np.full((len(self.cases), t_full.size), np.nan)
+            for i in sorted(self._series):
+                values = self._series[i][1].get(name)
+                if values is not None:
+                    block[i, :values.size] = values
+            unit, long_name = units.get(name, ("", name))
+            data[name] = (("case", "t"), block, {"units": unit, "long_name": long_name})
+        return data, t_full
 
 
 def require_complete(ds: Any, what: str) -> None:
@@ -128,13 +335,21 @@ def require_complete(ds: Any, what: str) -> None:
 
     For studies whose conclusions need every case (the paper report, a comparison): an
     interrupted batch re-raises ``KeyboardInterrupt``; a failed case raises a
-    :class:`~cditm.errors.SimulationError` carrying that case's message.
+    :class:`~cditm.errors.SimulationError` carrying that case's message. ``ds`` is the
+    Dataset of :func:`simulate_many` or the :class:`BatchResult` of :func:`run_batch`.
     """
+    if isinstance(ds, BatchResult):
+        ds.require_complete(what)
+        return
     if ds.attrs.get("interrupted"):
         raise KeyboardInterrupt
     failed = np.flatnonzero(ds["status"].values == STATUS_ERROR)
     if failed.size:
         raise SimulationError(f"{what}: {ds['message'].values[failed[0]]}")
+
+
+# ---------------------------------------------------------------------------------------
+# planning: cases with the same inputs run once
 
 
 def _coerce(cases: Iterable[Case | Config]) -> list[Case]:
@@ -151,6 +366,76 @@ def _coerce(cases: Iterable[Case | Config]) -> list[Case]:
     return out
 
 
+def _relevant_config(config: Config, law: str) -> Config:
+    """``config`` with the parameters a run under ``law`` does not read set to defaults.
+
+    The ship motion parameters make the regular motion when no excitation is given, and the
+    motion is part of the key (:func:`_work_key`); a law without taglines reads no tension
+    or winch parameter it does not declare.
+    """
+    unread = {name: SPECS[name].default for name in SHIP_PARAMS}
+    tension_law = make_law(law, config)
+    if not tension_law.uses_taglines:
+        unread |= {name: SPECS[name].default for name in TAGLINE_PARAMS
+                   if name not in tension_law.parameters}
+    if all(getattr(config, name) == value for name, value in unread.items()):
+        return config
+    return config.replace(**unread)
+
+
+def _work_key(case: Case, options: dict[str, Any]) -> Any:
+    """What decides a case's result (equal keys: equal results), or None if unknown."""
+    law = case.law or options["law"]
+    if not isinstance(law, str) or law not in law_names():
+        return None
+    excitation = case.excitation or options["excitation"]
+    motion: Any = excitation if excitation is not None else RegularMotion.from_config(
+        case.config)
+    try:
+        hash(motion)
+    except TypeError:  # e.g. a motion holding arrays: the same object only
+        motion = ("object", id(motion))
+    try:
+        key = (law, _relevant_config(case.config, law), motion)
+        hash(key)
+    except (TypeError, CditmError):
+        return None
+    return key
+
+
+def _plan(items: list[Case], options: dict[str, Any]) -> dict[int, list[int]]:
+    """Representative case -> every case with the same inputs (itself first), in case order."""
+    groups: dict[Any, list[int]] = {}
+    plan: dict[int, list[int]] = {}
+    for i, case in enumerate(items):
+        key = _work_key(case, options)
+        if key is None:
+            plan[i] = [i]
+            continue
+        members = groups.setdefault(key, [])
+        if not members:
+            plan[i] = members
+        members.append(i)
+    return plan
+
+
+def _tasks(plan: dict[int, list[int]], items: list[Case], keep: Sequence[bool],
+           size: int) -> Iterator[list[tuple[int, Case, bool]]]:
+    """The representatives in chunks of ``size``, each keeping series if any duplicate does."""
+    chunk: list[tuple[int, Case, bool]] = []
+    for rep, members in plan.items():
+        chunk.append((rep, items[rep], any(keep[j] for j in members)))
+        if len(chunk) == size:
+            yield chunk
+            chunk = []
+    if chunk:
+        yield chunk
+
+
+# ---------------------------------------------------------------------------------------
+# running
+
+
 def _progress(total: int, enabled: bool | None) -> Any:
     if enabled is None:
         enabled = sys.stderr.isatty()
@@ -161,32 +446,218 @@ def _progress(total: int, enabled: bool | None) -> Any:
     return tqdm(total=total, unit="case", file=sys.stderr, dynamic_ncols=True)
 
 
-def _executor(backend: str, workers: int, client: Any) -> tuple[Executor, Any]:
-    """An executor for ``backend`` and whatever must be closed after it."""
-    if backend == "threads":
-        from concurrent.futures import ThreadPoolExecutor
-
-        return ThreadPoolExecutor(max_workers=workers), None
-    if backend == "processes":
-        from concurrent.futures import ProcessPoolExecutor
-
-        return ProcessPoolExecutor(max_workers=workers), None
+def _distributed() -> Any:
     try:
-        from distributed import Client, LocalCluster
+        import distributed
     except ImportError:
         raise ConfigError(
             "backend 'dask' needs the dask extra: pip install 'cditm[dask]'"
         ) from None
+    return distributed
+
+
+def _start_local_cluster(workers: int, **options: Any) -> Any:
+    """A Dask local cluster of ``workers`` single-threaded worker processes."""
+    import logging
+
+    settings = {"n_workers": workers, "threads_per_worker": 1, "processes": True,
+                "dashboard_address": None, "silence_logs": logging.ERROR, **options}
+    return _distributed().LocalCluster(**settings)
+
+
+@contextlib.contextmanager
+def dask_session(workers: int | None = None, address: str | None = None,
+                 **cluster_options: Any) -> Iterator[Any]:
+    """A Dask client for many batches: the cluster starts once, not at every call.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes of the local cluster (default: the machine's cores).
+    address : str, optional
+        Connect to this scheduler instead of starting a local cluster.
+    **cluster_options
+        Passed on to ``distributed.LocalCluster``.
+
+    Yields
+    ------
+    distributed.Client
+        Pass it as ``client=``; inside the ``with`` block, ``backend="dask"`` without a
+        client uses it too. Closed (with its cluster) on exit. A plain script must start the
+        session under ``if __name__ == "__main__":`` (module docstring).
+    """
+    distributed = _distributed()
+    cluster = None
+    if address is None:
+        cluster = _start_local_cluster(workers or os.cpu_count() or 1, **cluster_options)
+        client = distributed.Client(cluster)
+    else:
+        client = distributed.Client(address)
+    token = _SESSION.set(client)
+    try:
+        yield client
+    finally:
+        _SESSION.reset(token)
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _executor(backend: str, workers: int, client: Any) -> tuple[Executor, Any, int]:
+    """An executor for ``backend``, whatever must be closed after it, and its worker count."""
+    if backend == "threads":
+        from concurrent.futures import ThreadPoolExecutor
+
+        return ThreadPoolExecutor(max_workers=workers), None, workers
+    if backend == "processes":
+        from concurrent.futures import ProcessPoolExecutor
+
+        return ProcessPoolExecutor(max_workers=workers), None, workers
+    distributed = _distributed()
     owned = None
     if client is None:
-        import logging
-
-        owned = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                             dashboard_address=None, silence_logs=logging.ERROR)
-        client = Client(owned)
+        client = _SESSION.get()
+    if client is None:
+        owned = _start_local_cluster(workers)
+        client = distributed.Client(owned)
+        owned = _Closing(client, owned)
     elif isinstance(client, str):
-        client = owned = Client(client)
-    return client.get_executor(), owned
+        client = owned = distributed.Client(client)
+    n = sum(client.nthreads().values()) or workers
+    return client.get_executor(pure=False), owned, n
+
+
+@dataclass
+class _Closing:
+    """A client and the cluster it was started on, closed together."""
+
+    client: Any
+    cluster: Any
+
+    def close(self) -> None:
+        self.client.close()
+        self.cluster.close()
+
+
+def _chunk_size(backend: str, n_tasks: int, workers: int) -> int:
+    """Cases per task: one on threads; a few on processes and Dask (fewer round trips)."""
+    if backend == "threads":
+        return 1
+    return max(1, min(16, n_tasks // (workers * 8)))
+
+
+def _run_pool(executor: Executor, tasks: Iterator[list[tuple[int, Case, bool]]],
+              options: dict[str, Any], window: int, deliver: Any) -> None:
+    """Keep at most ``window`` tasks in flight; hand every outcome to ``deliver``."""
+    pending: set[Future] = set()
+    try:
+        for chunk in itertools.islice(tasks, window):
+            pending.add(executor.submit(_run_tasks, chunk, options))
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                for out in fut.result():
+                    deliver(out)
+            for chunk in itertools.islice(tasks, len(done)):
+                pending.add(executor.submit(_run_tasks, chunk, options))
+    finally:
+        for fut in pending:  # only when interrupted
+            fut.cancel()
+
+
+def _run(backend: str, workers: int, client: Any, tasks: Iterator[Any],
+         options: dict[str, Any], deliver: Any) -> bool:
+    """Run every task; True if interrupted (Ctrl-C), with what finished delivered."""
+    if workers == 1 and backend == "threads":
+        try:
+            for chunk in tasks:
+                for out in _run_tasks(chunk, options):
+                    deliver(out)
+        except KeyboardInterrupt:
+            return True
+        return False
+    executor, owned, n_workers = _executor(backend, workers, client)
+    interrupted = False
+    try:
+        _run_pool(executor, tasks, options, IN_FLIGHT_PER_WORKER * n_workers, deliver)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        if backend == "dask":
+            executor.shutdown(wait=not interrupted)
+        else:
+            executor.shutdown(wait=not interrupted, cancel_futures=True)
+        if owned is not None:
+            owned.close()
+    return interrupted
+
+
+def _check(backend: str, workers: int | None, client: Any) -> tuple[str, int]:
+    if client is not None:
+        backend = "dask"
+    if backend not in BACKENDS:
+        raise ConfigError(f"backend={backend!r} is not one of {', '.join(BACKENDS)}")
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if not (isinstance(workers, int) and workers >= 1):
+        raise ConfigError(f"workers={workers!r} must be a positive integer")
+    return backend, workers
+
+
+def _keep_flags(keep_series: bool | Sequence[bool], n: int) -> list[bool]:
+    if isinstance(keep_series, (bool, np.bool_)):
+        return [bool(keep_series)] * n
+    flags = [bool(k) for k in keep_series]
+    if len(flags) != n:
+        raise ConfigError(f"keep_series: {len(flags)} flags for {n} cases")
+    return flags
+
+
+def run_batch(
+    cases: Iterable[Case | Config],
+    *,
+    law: str = "damping",
+    t_end: float = 30.0,
+    excitation: Excitation | None = None,
+    sample_dt: float = 0.01,
+    dt: float | None = None,
+    method: str = "rk4",
+    window_start: float | None = None,
+    backend: str = "threads",
+    workers: int | None = None,
+    client: Any = None,
+    progress: bool | None = None,
+    keep_series: bool | Sequence[bool] = True,
+) -> BatchResult:
+    """Simulate every case; the results as NumPy columns (:class:`BatchResult`).
+
+    The parameters are those of :func:`simulate_many`; ``keep_series`` may also be one flag
+    per case.
+    """
+    items = _coerce(cases)
+    backend, workers = _check(backend, workers, client)
+    keep = _keep_flags(keep_series, len(items))
+    options = {"law": law, "t_end": t_end, "excitation": excitation, "sample_dt": sample_dt,
+               "dt": dt, "method": method, "window_start": window_start}
+    started = time.perf_counter()
+    result = BatchResult(items, options)
+    plan = _plan(items, options)
+    bar = _progress(len(items), progress)
+
+    def deliver(out: _Outcome) -> None:
+        result.add(out, plan[out.index], keep)
+        if bar is not None:
+            bar.update(len(plan[out.index]))
+
+    size = _chunk_size(backend, len(plan), workers)
+    interrupted = _run(backend, workers, client, _tasks(plan, items, keep, size), options,
+                       deliver)
+    if bar is not None:
+        bar.close()
+    result.info = {"backend": backend, "workers": workers,
+                   "wall_time_s": time.perf_counter() - started,
+                   "interrupted": int(interrupted), "runs": len(plan)}
+    return result
 
 
 def simulate_many(
@@ -218,7 +689,7 @@ def simulate_many(
     workers : int, optional
         Parallel workers (default: the machine's cores).
     client : distributed.Client or str, optional
-        Dask client or scheduler address.
+        Dask client or scheduler address (default inside a :func:`dask_session`: its client).
     progress : bool, optional
         Progress bar on stderr; default only when stderr is a terminal.
     keep_series : bool
@@ -229,121 +700,12 @@ def simulate_many(
     xarray.Dataset
         Dimension ``case`` (and ``t`` with the series): per-case metrics ``psi_i_max``,
         ``psi_i_range``, ..., ``T2_min``, ``status``, ``message``; varied parameters as
-        coordinates.
+        coordinates; ``attrs``: backend, workers, wall time, interrupted, runs.
     """
-    items = _coerce(cases)
-    if client is not None:
-        backend = "dask"
-    if backend not in BACKENDS:
-        raise ConfigError(f"backend={backend!r} is not one of {', '.join(BACKENDS)}")
-    if workers is None:
-        workers = os.cpu_count() or 1
-    if not (isinstance(workers, int) and workers >= 1):
-        raise ConfigError(f"workers={workers!r} must be a positive integer")
-    options = {"law": law, "t_end": t_end, "excitation": excitation, "sample_dt": sample_dt,
-               "dt": dt, "method": method, "window_start": window_start}
-    started = time.perf_counter()
-    outcomes: list[_Outcome | None] = [None] * len(items)
-    bar = _progress(len(items), progress)
-    interrupted = False
-    if workers == 1 and backend == "threads":
-        try:
-            for i, case in enumerate(items):
-                outcomes[i] = run_case(i, case, options, keep_series)
-                if bar is not None:
-                    bar.update(1)
-        except KeyboardInterrupt:
-            interrupted = True
-    else:
-        executor, owned = _executor(backend, workers, client)
-        pending: set[Future] = set()
-        try:
-            pending = {executor.submit(run_case, i, c, options, keep_series)
-                       for i, c in enumerate(items)}
-            while pending:
-                done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    out = fut.result()
-                    outcomes[out.index] = out
-                    if bar is not None:
-                        bar.update(1)
-                done = set()  # release finished futures (a Dask cluster frees their memory)
-        except KeyboardInterrupt:
-            interrupted = True
-            for fut in pending:
-                fut.cancel()
-        finally:
-            if backend == "dask":
-                executor.shutdown(wait=not interrupted)
-            else:
-                executor.shutdown(wait=not interrupted, cancel_futures=True)
-            if owned is not None:
-                owned.close()
-    if bar is not None:
-        bar.close()
-    return _gather(items, outcomes, options, keep_series,
-                   {"backend": backend, "workers": workers,
-                    "wall_time_s": time.perf_counter() - started,
-                    "interrupted": int(interrupted)})
-
-
-def _gather(items: list[Case], outcomes: list[_Outcome | None], options: dict[str, Any],
-            keep_series: bool, info: dict[str, Any]) -> Any:
-    import json
-
-    import xarray as xr
-
-    from cditm.results import package_version
-
-    n = len(items)
-    done = [o for o in outcomes if o is not None]
-    # the union over cases, in first-seen order: a law's extra metrics appear even when the
-    # first case ran another law
-    # (the fixed swing and tension columns always exist, even when every case failed)
-    fixed = [f"{s}_{k}" for s in SWING for k in ("max", "min", "range", "rms")]
-    fixed += [f"hoist_tension_{k}" for k in ("min", "max")]
-    metric_names = list(dict.fromkeys([*fixed, *(k for o in done for k in o.metrics)]))
-    data: dict[str, Any] = {}
-    for name in metric_names:
-        values = np.full(n, np.nan)
-        for o in done:
-            values[o.index] = o.metrics.get(name, np.nan)
-        data[name] = ("case", values, {"units": _metric_unit(name)})
-    status = np.full(n, STATUS_NOT_RUN, dtype=np.int64)
-    message = np.array(["not run (batch interrupted)"] * n, dtype=object)
-    for o in done:
-        status[o.index], message[o.index] = o.status, o.message
-    data["status"] = ("case", status, {"meaning": "0 finished, >0 stopped early, "
-                                                  "-1 error, -2 not run"})
-    data["message"] = ("case", message.astype(str))
-    coords: dict[str, Any] = {"case": np.arange(n)}
-    label_names = list(dict.fromkeys(k for c in items for k in c.labels))
-    for name in label_names:
-        values = [c.labels.get(name) for c in items]
-        unit = SPECS[name].unit if name in SPECS else ""
-        coords[name] = ("case", np.array(values), {"units": unit})
-    if keep_series and any(o.series for o in done):
-        t_full = max((o.t for o in done if o.t is not None), key=len)
-        # the union of series over cases: a batch of several laws keeps each law's own series
-        series_names = dict.fromkeys(k for o in done if o.series for k in o.series)
-        units = {k: v for o in done if o.units for k, v in o.units.items()}
-        for name in series_names:
-            block = np.full((n, t_full.size), np.nan)
-            for o in done:
-                if o.series is not None and name in o.series:
-                    block[o.index, :o.series[name].size] = o.series[name]
-            unit, long_name = units.get(name, ("", name))
-            data[name] = (("case", "t"), block, {"units": unit, "long_name": long_name})
-        coords["t"] = ("t", t_full, {"units": "s"})
-    ds = xr.Dataset(data, coords=coords)
-    ds.attrs.update({
-        "title": "cditm batch of simulations",
-        "cditm_version": package_version(),
-        "options": json.dumps({k: v for k, v in options.items() if k != "excitation"}),
-        "first_config": json.dumps(items[0].config.as_dict()),
-        **info,
-    })
-    return ds
+    return run_batch(cases, law=law, t_end=t_end, excitation=excitation, sample_dt=sample_dt,
+                     dt=dt, method=method, window_start=window_start, backend=backend,
+                     workers=workers, client=client, progress=progress,
+                     keep_series=keep_series).to_dataset()
 
 
 def _metric_unit(name: str) -> str:
