@@ -112,12 +112,18 @@ def metrics_table(ds: Any) -> tuple[list[str], list[list[Any]]]:
     labels = [n for n in ds.coords if n != "case" and ds[n].dims == ("case",)]
     names = [n for n in ds.data_vars if ds[n].dims == ("case",)]
     header = ["case", *labels, *names]
-    rows = []
-    for i in range(ds.sizes["case"]):
-        rows.append([int(ds["case"].values[i])]
-                    + [ds[n].values[i].item() if hasattr(ds[n].values[i], "item")
-                       else ds[n].values[i] for n in labels + names])
-    return header, rows
+    columns = [np.asarray(ds["case"].values).astype(int).tolist()]
+    columns += [_python_values(ds[n].values) for n in labels + names]
+    return header, [list(row) for row in zip(*columns, strict=True)]
+
+
+def _python_values(values: np.ndarray) -> list[Any]:
+    """A column as Python scalars, read once (``.tolist()``; NumPy scalars in an object
+    column, e.g. labels some cases lack, become Python ones too)."""
+    out = values.tolist()
+    if values.dtype == object:
+        out = [v.item() if hasattr(v, "item") else v for v in out]
+    return out
 
 
 def sweep_lines(ds: Any, x_name: str) -> tuple[np.ndarray, list[tuple[str, dict[str, Any]]]]:
@@ -125,23 +131,34 @@ def sweep_lines(ds: Any, x_name: str) -> tuple[np.ndarray, list[tuple[str, dict[
     others = [n for n in ds.coords if n not in ("case", x_name) and ds[n].dims == ("case",)]
     x_all = np.asarray(ds[x_name].values, dtype=float)
     xs = np.unique(x_all)
-    keys = [tuple(ds[n].values[i].item() for n in others) for i in range(ds.sizes["case"])]
-    metric_names = [n for n in ds.data_vars if ds[n].dims == ("case",)
-                    and ds[n].dtype.kind == "f"]
+    columns = {n: np.asarray(ds[n].values) for n in ds.data_vars
+               if ds[n].dims == ("case",) and ds[n].dtype.kind == "f"}
     lines = []
-    for key in dict.fromkeys(keys):
-        idx = [i for i, k in enumerate(keys) if k == key]
-        order = np.argsort(x_all[idx])
-        idx = [idx[j] for j in order]
+    for key, idx in _groups(ds, others).items():
+        idx = [idx[j] for j in np.argsort(x_all[idx])]
+        at = np.searchsorted(xs, x_all[idx])
         metrics = {}
-        for m in metric_names:
+        for m, values in columns.items():
             col = np.full(xs.size, np.nan)
-            col[np.searchsorted(xs, x_all[idx])] = ds[m].values[idx]
+            col[at] = values[idx]
             metrics[m] = col
-        label = ", ".join(f"{n}={v:g}" if isinstance(v, float) else f"{n}={v}"
-                          for n, v in zip(others, key, strict=True)) or "all cases"
-        lines.append((label, metrics))
+        lines.append((_line_label(others, key), metrics))
     return xs, lines
+
+
+def _groups(ds: Any, names: list[str]) -> dict[tuple[Any, ...], list[int]]:
+    """Case indices per combination of the ``names`` coordinates, in first-seen order."""
+    keys = zip(*(_python_values(ds[n].values) for n in names), strict=True) if names else (
+        () for _ in range(ds.sizes["case"]))
+    groups: dict[tuple[Any, ...], list[int]] = {}
+    for i, key in enumerate(keys):
+        groups.setdefault(tuple(key), []).append(i)
+    return groups
+
+
+def _line_label(names: list[str], key: tuple[Any, ...]) -> str:
+    return ", ".join(f"{n}={v:g}" if isinstance(v, float) else f"{n}={v}"
+                     for n, v in zip(names, key, strict=True)) or "all cases"
 
 
 def prepare_out_dir(path: str | Path, option: str = "--out-dir") -> Path:

@@ -1,0 +1,102 @@
+"""What made the studies faster changes none of their results: the vectorised sweep table."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from cditm.batch import Case, grid, simulate_many
+from cditm.config import Config
+
+T_END = 9.0
+
+
+def _no_wall(metrics: dict) -> dict:
+    return {k: v for k, v in metrics.items() if k != "wall_time_s"}
+
+
+# ---------------------------------------------------------------- sweep table
+
+
+def _old_metrics_table(ds):
+    """``metrics_table`` as it was: one element at a time (the reference)."""
+    labels = [n for n in ds.coords if n != "case" and ds[n].dims == ("case",)]
+    names = [n for n in ds.data_vars if ds[n].dims == ("case",)]
+    rows = []
+    for i in range(ds.sizes["case"]):
+        rows.append([int(ds["case"].values[i])]
+                    + [ds[n].values[i].item() if hasattr(ds[n].values[i], "item")
+                       else ds[n].values[i] for n in labels + names])
+    return ["case", *labels, *names], rows
+
+
+def _old_sweep_lines(ds, x_name):
+    others = [n for n in ds.coords if n not in ("case", x_name) and ds[n].dims == ("case",)]
+    x_all = np.asarray(ds[x_name].values, dtype=float)
+    xs = np.unique(x_all)
+    keys = [tuple(ds[n].values[i].item() for n in others) for i in range(ds.sizes["case"])]
+    metric_names = [n for n in ds.data_vars if ds[n].dims == ("case",)
+                    and ds[n].dtype.kind == "f"]
+    lines = []
+    for key in dict.fromkeys(keys):
+        idx = [i for i, k in enumerate(keys) if k == key]
+        order = np.argsort(x_all[idx])
+        idx = [idx[j] for j in order]
+        metrics = {}
+        for m in metric_names:
+            col = np.full(xs.size, np.nan)
+            col[np.searchsorted(xs, x_all[idx])] = ds[m].values[idx]
+            metrics[m] = col
+        label = ", ".join(f"{n}={v:g}" if isinstance(v, float) else f"{n}={v}"
+                          for n, v in zip(others, key, strict=True)) or "all cases"
+        lines.append((label, metrics))
+    return xs, lines
+
+
+def _same(a, b) -> bool:
+    """Equal values of equal types, NaN equal to NaN."""
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, float) and math.isnan(a):
+        return math.isnan(b)
+    return a == b
+
+
+@pytest.fixture(scope="module")
+def sweep():
+    from cditm.studies.sweep import run_sweep
+
+    bad = Case(Config(F1s=2000.0), "damping", labels={"law": "damping", "F1s": 2000.0})
+    ds = run_sweep({"F1s": [25.0, 54.0], "delta1": [11.0, 20.0]}, laws=["none", "damping"],
+                   t_end=T_END)
+    # and a batch with a failed case and a label only some cases have
+    mixed = simulate_many([*grid(F1s=[30.0, 40.0]), bad], t_end=T_END, keep_series=False)
+    return ds, mixed
+
+
+def test_metrics_table_equals_the_element_by_element_table(sweep):
+    from cditm.studies.sweep import metrics_table
+
+    for ds in sweep:
+        header, rows = metrics_table(ds)
+        old_header, old_rows = _old_metrics_table(ds)
+        assert header == old_header and len(rows) == len(old_rows)
+        for row, old in zip(rows, old_rows, strict=True):
+            assert all(_same(a, b) for a, b in zip(row, old, strict=True)), (row, old)
+
+
+def test_sweep_lines_equal_the_element_by_element_grouping(sweep):
+    from cditm.studies.sweep import sweep_lines
+
+    ds = sweep[0]
+    for x_name in ("F1s", "delta1"):
+        xs, lines = sweep_lines(ds, x_name)
+        old_xs, old_lines = _old_sweep_lines(ds, x_name)
+        np.testing.assert_array_equal(xs, old_xs)
+        assert [label for label, _ in lines] == [label for label, _ in old_lines]
+        for (_, m), (_, old) in zip(lines, old_lines, strict=True):
+            assert list(m) == list(old)
+            for name in m:
+                np.testing.assert_array_equal(m[name], old[name])
