@@ -1,4 +1,5 @@
-"""What made the studies faster changes none of their results: the vectorised sweep table."""
+"""What made the studies faster changes none of their results: the vectorised sweep table,
+typed metrics in sizing."""
 
 from __future__ import annotations
 
@@ -100,3 +101,21 @@ def test_sweep_lines_equal_the_element_by_element_grouping(sweep):
             assert list(m) == list(old)
             for name in m:
                 np.testing.assert_array_equal(m[name], old[name])
+
+
+# ---------------------------------------------------------------- sizing
+
+
+def test_sizing_reads_the_typed_metrics_not_the_summary(monkeypatch):
+    from cditm.results import SimulationResult
+    from cditm.studies.sizing import SizingSpec, evaluate
+
+    def no_summary(self):
+        raise AssertionError("sizing walked summary()")
+
+    monkeypatch.setattr(SimulationResult, "summary", no_summary)
+    spec = SizingSpec(roll_max=4.0, roll_step=4.0, psi_i_max=6.0, delta_min=8.0,
+                      delta_max=8.0, coarse=2, bisect=0, periods=1.0)
+    ev = evaluate(Config(), spec, 40.0, 8.0)
+    assert set(ev["duty"]) == {"I", "II", "III"}
+    assert ev["duty"]["I"]["torque_Nm"]["peak"] >= ev["duty"]["I"]["torque_Nm"]["rms"] > 0

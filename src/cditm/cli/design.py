@@ -51,7 +51,7 @@ def register(sub: Any) -> None:
 
 
 def cmd_size(args: argparse.Namespace) -> int:
-    from cditm.sizing import SizingSpec, format_report, size
+    from cditm.studies.sizing import SizingSpec, format_report, size
 
     config = load_config(args)
     spec = SizingSpec(

@@ -25,7 +25,7 @@ the smallest swing any searched design reached, and the swing without CDITM for 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -79,28 +79,7 @@ class SizingSpec:
     froude_scale: float = 1.0
 
     def __post_init__(self) -> None:
-        def check(name: str, ok: bool, what: str) -> None:
-            value = getattr(self, name)
-            if isinstance(value, bool) or not ok:
-                raise ConfigError(f"size option {name.replace('_', '-')}={value!r} {what}")
-
-        for name in ("roll_max", "pitch_max"):
-            v = getattr(self, name)
-            check(name, math.isfinite(v) and 0.0 <= v <= 45.0, "deg must be in [0, 45] deg")
-        check("delta_min", math.isfinite(self.delta_min) and self.delta_min >= 0.0,
-              "N must be finite and >= 0 N")
-        for name in ("roll_step", "pitch_step", "psi_i_max", "psi_o_max", "f1s_min",
-                     "delta_step", "periods"):
-            v = getattr(self, name)
-            check(name, math.isfinite(v) and v > 0.0, "must be finite and > 0")
-        if self.period is not None:
-            check("period", math.isfinite(self.period) and self.period > 0, "must be > 0 s")
-        check("f1s_max", math.isfinite(self.f1s_max) and self.f1s_max > self.f1s_min,
-              f"N must be finite and > f1s-min={self.f1s_min:g} N")
-        check("delta_max", math.isfinite(self.delta_max) and self.delta_max >= self.delta_min,
-              f"N must be finite and >= delta-min={self.delta_min:g} N")
-        check("coarse", self.coarse >= 2, "must be >= 2")
-        check("bisect", 0 <= self.bisect <= 30, "must be in [0, 30]")
+        self._check_values()
         if self.roll_max == 0.0 and self.pitch_max == 0.0 and not self.sea_states:
             raise ConfigError("size: no scenario (roll-max and pitch-max are both 0 and no "
                               "--sea-state is given)")
@@ -112,6 +91,34 @@ class SizingSpec:
         if not self.law.startswith("winch"):
             raise ConfigError(f"size: law {self.law!r} is not a winch law (winch, "
                               f"winch-deadband, winch-tracking)")
+
+    def _check(self, name: str, ok: bool, what: str) -> None:
+        value = getattr(self, name)
+        if isinstance(value, bool) or not ok:
+            raise ConfigError(f"size option {name.replace('_', '-')}={value!r} {what}")
+
+    def _check_values(self) -> None:
+        """Every numeric option in its range; one-line errors naming the option."""
+        for name in ("roll_max", "pitch_max"):
+            v = getattr(self, name)
+            self._check(name, math.isfinite(v) and 0.0 <= v <= 45.0,
+                        "deg must be in [0, 45] deg")
+        self._check("delta_min", math.isfinite(self.delta_min) and self.delta_min >= 0.0,
+                    "N must be finite and >= 0 N")
+        for name in ("roll_step", "pitch_step", "psi_i_max", "psi_o_max", "f1s_min",
+                     "delta_step", "periods"):
+            v = getattr(self, name)
+            self._check(name, math.isfinite(v) and v > 0.0, "must be finite and > 0")
+        if self.period is not None:
+            self._check("period", math.isfinite(self.period) and self.period > 0,
+                        "must be > 0 s")
+        self._check("f1s_max", math.isfinite(self.f1s_max) and self.f1s_max > self.f1s_min,
+                    f"N must be finite and > f1s-min={self.f1s_min:g} N")
+        self._check("delta_max",
+                    math.isfinite(self.delta_max) and self.delta_max >= self.delta_min,
+                    f"N must be finite and >= delta-min={self.delta_min:g} N")
+        self._check("coarse", self.coarse >= 2, "must be >= 2")
+        self._check("bisect", 0 <= self.bisect <= 30, "must be in [0, 30]")
 
     def scenarios(self) -> list[Scenario]:
         """Regular roll, then regular pitch amplitudes [deg], then irregular sea states."""
@@ -154,6 +161,49 @@ def _t_end(period: float, periods: float) -> float:
     return round(period * (periods + 1.0) / 0.01) * 0.01
 
 
+#: Winch duty figures of a winch law's metrics (``<law>_duty_<tagline>_<figure>_peak|rms``).
+DUTY_FIGURES = ("torque_Nm", "speed_rad_s", "line_speed_m_s", "power_W")
+
+
+def _infeasible(f1s: float, delta1: float, reason: str) -> dict[str, Any]:
+    return {"feasible": False, "reason": reason, "F1s": f1s, "delta1": delta1}
+
+
+@dataclass
+class _Worst:
+    """The worst over the scenarios of one design: swing, slack events, winch duty."""
+
+    psi_i: float = 0.0
+    psi_o: float = 0.0
+    slack: int = 0
+    duty: dict[str, dict[str, dict[str, float]]] = field(default_factory=dict)
+
+    def add(self, result: Any) -> None:
+        m = result.metrics()
+        self.psi_i = max(self.psi_i, m.swing["psi_i"].peak)
+        self.psi_o = max(self.psi_o, m.swing["psi_o"].peak)
+        # slack events are not metrics (a list of intervals): the law's own report
+        self.slack += sum(1 for ev in result.law_report["slack_events"]
+                          if ev["end_s"] > result.window[0])
+        prefix = f"{result.tension_law.report_key}_duty"
+        for name in result.tagline_names:
+            d = self.duty.setdefault(name, {})
+            for key in DUTY_FIGURES:
+                cur = d.setdefault(key, {"peak": 0.0, "rms": 0.0})
+                for stat in ("peak", "rms"):
+                    cur[stat] = max(cur[stat], m.extras[f"{prefix}_{name}_{key}_{stat}"])
+
+    def reasons(self, spec: SizingSpec) -> list[str]:
+        out = []
+        if self.slack:
+            out.append(f"{self.slack} slack event(s)")
+        if self.psi_i > spec.psi_i_max:
+            out.append(f"|psi_i| {self.psi_i:.3f} > {spec.psi_i_max:g} deg")
+        if self.psi_o > spec.psi_o_max:
+            out.append(f"|psi_o| {self.psi_o:.3f} > {spec.psi_o_max:g} deg")
+        return out
+
+
 def evaluate(config: Config, spec: SizingSpec, f1s: float, delta1: float) -> dict[str, Any]:
     """Run every scenario for one design; feasibility, worst swing and winch duty."""
     period = spec.period or config.period
@@ -161,81 +211,96 @@ def evaluate(config: Config, spec: SizingSpec, f1s: float, delta1: float) -> dic
         c = config.replace(F1s=f1s, delta1=delta1, F2s=None, F3s=None, delta2=None,
                            delta3=None, period=period)
     except CditmError as exc:
-        return {"feasible": False, "reason": str(exc), "F1s": f1s, "delta1": delta1}
-    worst_i = worst_o = 0.0
-    slack = 0
-    duty: dict[str, dict[str, dict[str, float]]] = {}
+        return _infeasible(f1s, delta1, str(exc))
+    worst = _Worst()
     for scenario in spec.scenarios():
         try:
             r = _run(c, spec.law, scenario, spec)
         except CditmError as exc:
-            return {"feasible": False, "reason": str(exc), "F1s": f1s, "delta1": delta1}
+            return _infeasible(f1s, delta1, str(exc))
         if not r.success:
-            return {"feasible": False, "reason": r.message, "F1s": f1s, "delta1": delta1}
-        s = r.summary()
-        worst_i = max(worst_i, abs(s["psi_i"]["max"]), abs(s["psi_i"]["min"]))
-        worst_o = max(worst_o, abs(s["psi_o"]["max"]), abs(s["psi_o"]["min"]))
-        slack += sum(1 for ev in s["winch"]["slack_events"] if ev["end_s"] > r.window[0])
-        for name, entry in s["winch"]["duty"].items():
-            d = duty.setdefault(name, {})
-            for key, v in entry.items():
-                cur = d.setdefault(key, {"peak": 0.0, "rms": 0.0})
-                cur["peak"] = max(cur["peak"], v["peak"])
-                cur["rms"] = max(cur["rms"], v["rms"])
-    st = r.statics
-    feasible = slack == 0 and worst_i <= spec.psi_i_max and worst_o <= spec.psi_o_max
-    reasons = []
-    if slack:
-        reasons.append(f"{slack} slack event(s)")
-    if worst_i > spec.psi_i_max:
-        reasons.append(f"|psi_i| {worst_i:.3f} > {spec.psi_i_max:g} deg")
-    if worst_o > spec.psi_o_max:
-        reasons.append(f"|psi_o| {worst_o:.3f} > {spec.psi_o_max:g} deg")
+            return _infeasible(f1s, delta1, r.message)
+        worst.add(r)
+    reasons = worst.reasons(spec)
     return {
-        "feasible": feasible, "reason": "; ".join(reasons) or "ok", "F1s": f1s,
-        "delta1": delta1, "statics_N": st.as_dict(), "psi_i_max_deg": worst_i,
-        "psi_o_max_deg": worst_o, "slack_events": slack, "duty": duty,
+        "feasible": not reasons, "reason": "; ".join(reasons) or "ok", "F1s": f1s,
+        "delta1": delta1, "statics_N": r.statics.as_dict(), "psi_i_max_deg": worst.psi_i,
+        "psi_o_max_deg": worst.psi_o, "slack_events": worst.slack, "duty": worst.duty,
     }
+
+
+@dataclass
+class _Search:
+    """The state of :func:`size`'s search: runs made, best design, closest infeasible one."""
+
+    config: Config
+    spec: SizingSpec
+    runs: int = 0
+    best: dict[str, Any] | None = None
+    closest: dict[str, Any] | None = None
+
+    def evaluate(self, f1s: float, delta1: float) -> dict[str, Any]:
+        ev = evaluate(self.config, self.spec, f1s, delta1)
+        self.runs += 1
+        return ev
+
+    def delta(self, delta1: float) -> dict[str, Any]:
+        """The smallest feasible F1s for ``delta1``: coarse grid, then bisection."""
+        spec = self.spec
+        lo_f = max(spec.f1s_min, delta1 * 1.0001)
+        if lo_f >= spec.f1s_max:
+            return {"delta1": delta1, "F1s_min": None,
+                    "note": f"delta1 >= f1s-max={spec.f1s_max:g} N"}
+        found, prev = self._coarse(np.linspace(lo_f, spec.f1s_max, spec.coarse), delta1)
+        if found is not None and prev is not None:
+            found = self._bisect(prev, found, delta1)
+        if found is not None and (self.best is None or found["F1s"] < self.best["F1s"] - 1e-9):
+            self.best = found
+        return {"delta1": delta1, "F1s_min": found["F1s"] if found else None,
+                "note": "ok" if found else "no feasible F1s in the searched range"}
+
+    def _coarse(self, grid: np.ndarray, delta1: float
+                ) -> tuple[dict[str, Any] | None, float | None]:
+        """The first feasible design of ``grid`` and the grid value before it."""
+        prev = None
+        for f in grid:
+            ev = self.evaluate(float(f), delta1)
+            if "psi_i_max_deg" in ev and (self.closest is None or _swing_excess(
+                    ev, self.spec) < _swing_excess(self.closest, self.spec)):
+                self.closest = ev
+            if ev["feasible"]:
+                return ev, prev
+            prev = float(f)
+        return None, prev
+
+    def _bisect(self, a: float, found: dict[str, Any], delta1: float) -> dict[str, Any]:
+        """Bisection between the infeasible ``a`` and the feasible ``found``."""
+        b = found["F1s"]
+        for _ in range(self.spec.bisect):
+            mid = 0.5 * (a + b)
+            ev = self.evaluate(mid, delta1)
+            if ev["feasible"]:
+                found, b = ev, mid
+            else:
+                a = mid
+        return found
+
+    def message(self) -> str:
+        best, closest = self.best, self.closest
+        if best is not None:
+            return f"smallest design: F1s={best['F1s']:.4g} N, delta1={best['delta1']:g} N"
+        if closest is None:
+            return "no feasible design in the searched range"
+        return ("no feasible design in the searched range; the smallest swing reached was "
+                f"|psi_i| {closest['psi_i_max_deg']:.3f} deg, |psi_o| "
+                f"{closest['psi_o_max_deg']:.3f} deg (F1s={closest['F1s']:.3g} N, "
+                f"delta1={closest['delta1']:g} N; {closest['reason']})")
 
 
 def size(config: Config, spec: SizingSpec) -> dict[str, Any]:
     """Search the designs (module docstring); JSON-ready report."""
-    per_delta = []
-    best = None
-    closest = None
-    n_runs = 0
-    for delta1 in spec.deltas():
-        lo_f = max(spec.f1s_min, delta1 * 1.0001)
-        if lo_f >= spec.f1s_max:
-            per_delta.append({"delta1": delta1, "F1s_min": None,
-                              "note": f"delta1 >= f1s-max={spec.f1s_max:g} N"})
-            continue
-        grid = np.linspace(lo_f, spec.f1s_max, spec.coarse)
-        found, prev = None, None
-        for f in grid:
-            ev = evaluate(config, spec, float(f), delta1)
-            n_runs += 1
-            if "psi_i_max_deg" in ev and (closest is None or _swing_excess(ev, spec)
-                                          < _swing_excess(closest, spec)):
-                closest = ev
-            if ev["feasible"]:
-                found = ev
-                break
-            prev = float(f)
-        if found is not None and prev is not None:
-            a, b = prev, found["F1s"]
-            for _ in range(spec.bisect):
-                mid = 0.5 * (a + b)
-                ev = evaluate(config, spec, mid, delta1)
-                n_runs += 1
-                if ev["feasible"]:
-                    found, b = ev, mid
-                else:
-                    a = mid
-        per_delta.append({"delta1": delta1, "F1s_min": found["F1s"] if found else None,
-                          "note": "ok" if found else "no feasible F1s in the searched range"})
-        if found is not None and (best is None or found["F1s"] < best["F1s"] - 1e-9):
-            best = found
+    search = _Search(config, spec)
+    per_delta = [search.delta(delta1) for delta1 in spec.deltas()]
     out: dict[str, Any] = {
         "law": spec.law, "period_s": spec.period or config.period,
         "scenarios_deg": [s.as_dict() for s in spec.scenarios()],
@@ -243,28 +308,26 @@ def size(config: Config, spec: SizingSpec) -> dict[str, Any]:
         else None,
         "limits_deg": {"psi_i": spec.psi_i_max, "psi_o": spec.psi_o_max},
         "search": {"F1s_N": [spec.f1s_min, spec.f1s_max], "delta1_N": spec.deltas(),
-                   "coarse": spec.coarse, "bisect": spec.bisect, "designs_evaluated": n_runs},
+                   "coarse": spec.coarse, "bisect": spec.bisect,
+                   "designs_evaluated": search.runs},
         "per_delta1": per_delta,
-        "feasible": best is not None,
-        "design": best,
+        "feasible": search.best is not None,
+        "design": search.best,
         "reference_without_cditm_deg": _without(config, spec),
     }
-    if best is None:
-        out["closest"] = closest
-        out["message"] = (
-            "no feasible design in the searched range" + (
-                f"; the smallest swing reached was |psi_i| {closest['psi_i_max_deg']:.3f} deg, "
-                f"|psi_o| {closest['psi_o_max_deg']:.3f} deg (F1s={closest['F1s']:.3g} N, "
-                f"delta1={closest['delta1']:g} N; {closest['reason']})" if closest else "")
-        )
-    else:
-        out["message"] = (f"smallest design: F1s={best['F1s']:.4g} N, "
-                          f"delta1={best['delta1']:g} N")
+    if search.best is None:
+        out["closest"] = search.closest
+    out["message"] = search.message()
     return out
 
 
 def _swing_excess(ev: dict[str, Any], spec: SizingSpec) -> float:
     return max(ev["psi_i_max_deg"] / spec.psi_i_max, ev["psi_o_max_deg"] / spec.psi_o_max)
+
+
+def _finite_peak(m: Any) -> float:
+    """Peak magnitude of a swing [deg], non-finite extremes counted as 0."""
+    return max(abs(v) if math.isfinite(v) else 0.0 for v in (m.max, m.min))
 
 
 def _without(config: Config, spec: SizingSpec) -> list[dict[str, float]]:
@@ -273,11 +336,9 @@ def _without(config: Config, spec: SizingSpec) -> list[dict[str, float]]:
     c = config.replace(period=period)
     rows = []
     for scenario in spec.scenarios():
-        r = _run(c, "none", scenario, spec)
-        s = r.summary()
-        rows.append({**scenario.as_dict(),
-                     "psi_i_max": max(abs(s["psi_i"]["max"] or 0), abs(s["psi_i"]["min"] or 0)),
-                     "psi_o_max": max(abs(s["psi_o"]["max"] or 0), abs(s["psi_o"]["min"] or 0))})
+        swing = _run(c, "none", scenario, spec).metrics().swing
+        rows.append({**scenario.as_dict(), "psi_i_max": _finite_peak(swing["psi_i"]),
+                     "psi_o_max": _finite_peak(swing["psi_o"])})
     return rows
 
 
