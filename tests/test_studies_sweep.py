@@ -218,7 +218,7 @@ def test_validate_cli(tmp_path, capsys):
 @pytest.fixture
 def captured(monkeypatch):
     """The figures the study plots make, drawn but not written."""
-    from cditm import plotting_studies as ps
+    from cditm.studies import plotting as ps
 
     figs = []
 
@@ -250,7 +250,7 @@ def _sweep_lines(n, noise=0.0):
 
 
 def test_sweep_figure_with_many_lines_has_a_colorbar_not_a_huge_legend(captured, tmp_path):
-    from cditm.plotting_studies import MAX_LEGEND_LINES, plot_sweep
+    from cditm.studies.plotting import MAX_LEGEND_LINES, plot_sweep
 
     x, lines = _sweep_lines(60)
     plot_sweep(x, lines, tmp_path / "s.png", "F1s [N]")
@@ -265,7 +265,7 @@ def test_sweep_figure_with_many_lines_has_a_colorbar_not_a_huge_legend(captured,
 
 
 def test_sweep_figure_with_few_lines_keeps_the_legend_off_the_axes(captured, tmp_path):
-    from cditm.plotting_studies import plot_sweep
+    from cditm.studies.plotting import plot_sweep
 
     x, lines = _sweep_lines(3)
     plot_sweep(x, lines, tmp_path / "s.png", "F1s [N]", title="t")
@@ -278,7 +278,7 @@ def test_sweep_figure_with_few_lines_keeps_the_legend_off_the_axes(captured, tmp
 
 def test_round_off_swing_is_plotted_as_zero(captured, tmp_path):
     from cditm.plotting import snap_zero
-    from cditm.plotting_studies import plot_sweep
+    from cditm.studies.plotting import plot_sweep
 
     y = snap_zero([1e-15, -3e-18, np.nan, 2e-9, -0.5])
     assert y[0] == 0 and y[1] == 0 and np.isnan(y[2]) and y[3] == 2e-9 and y[4] == -0.5
@@ -293,7 +293,7 @@ def test_round_off_swing_is_plotted_as_zero(captured, tmp_path):
 
 
 def test_comparison_legends_are_outside_and_name_the_window(captured, tmp_path):
-    from cditm.plotting_studies import plot_comparison
+    from cditm.studies.plotting import plot_comparison
 
     t = np.linspace(0, 30, 301)
     series = {law: {"psi_i": a * np.sin(t), "psi_i_inertial": 0.3 * np.sin(t),

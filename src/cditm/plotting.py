@@ -1,4 +1,5 @@
-"""Figures. The only module that imports matplotlib (with the non-interactive Agg backend)."""
+"""Figures (Agg backend). matplotlib is imported by the plotting modules only: this one and
+:mod:`cditm.studies.plotting`."""
 
 from __future__ import annotations
 

@@ -163,12 +163,12 @@ def cmd_compare(args: argparse.Namespace) -> int:
     comp, rows = compare(config, laws, excitation=excitation_from_args(args), t_end=run.t_end,
                          window_start=run.window_start)
     if args.plot:
-        from cditm.plotting_studies import plot_comparison
+        from cditm.studies.plotting import plot_comparison
 
         plot_comparison(comp.t, comp.series, args.plot, comp.window,
                         f"cditm compare: {', '.join(comp.metrics)}")
     if args.plot_reduction:
-        from cditm.plotting_studies import plot_reduction
+        from cditm.studies.plotting import plot_reduction
 
         plot_reduction(rows, args.plot_reduction, "reduction = 1 - with/without (law none)")
     if args.json:
@@ -204,7 +204,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
                       if run.window_start is None or run.window_start <= t_end else t_end)
     out = validate(measured, result)
     if args.plot:
-        from cditm.plotting_studies import plot_validation
+        from cditm.studies.plotting import plot_validation
 
         lag = out["signals"]["psi_i"]["lag_s"]
         plot_validation(measured["t"], measured["psi_i"], result.t, result["psi_i"], args.plot,

@@ -1,6 +1,6 @@
 """The paper's dynamic analysis (Section IV A-D) and comparisons (Section V) as data, and
 the code that runs them and computes verdicts. No plotting and no file I/O here
-(:mod:`cditm.studies.report` writes the report, :mod:`cditm.plotting_studies` the figures).
+(:mod:`cditm.studies.report` writes the report, :mod:`cditm.studies.plotting` the figures).
 
 :data:`STUDIES` is the one table of Section IV: per study, the swept parameter and its values
 (the paper's stated end points, a uniform grid between), the fixed values the paper states,

@@ -302,7 +302,7 @@ def _sea_caveat(sea: dict[str, Any]) -> str:
 
 def write_figures(run: P.PaperRun, out_dir: Path) -> dict[str, str]:
     """One figure per study and per Section V comparison; returns the file names."""
-    from cditm import plotting_studies as ps
+    from cditm.studies import plotting as ps
 
     names: dict[str, str] = {}
     for r in run.studies:

@@ -190,7 +190,7 @@ def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir
     write_netcdf(ds, out_dir / "sweep.nc")
     files = [str(out_dir / "sweep.csv"), str(out_dir / "sweep.nc")]
     if plot:
-        from cditm.plotting_studies import plot_sweep
+        from cditm.studies.plotting import plot_sweep
 
         for name in values:
             xs, lines = sweep_lines(ds, name)

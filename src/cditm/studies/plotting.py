@@ -1,7 +1,7 @@
 """Figures of the studies (sweeps, paper studies, comparisons, validation).
 
-matplotlib comes through :mod:`cditm.plotting`, the only module that imports it (Agg
-backend). Every figure is written atomically.
+matplotlib comes through :mod:`cditm.plotting` (Agg backend); only the plotting modules
+import it. Every figure is written atomically.
 """
 
 from __future__ import annotations
