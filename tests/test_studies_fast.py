@@ -1,5 +1,5 @@
 """What made the studies faster changes none of their results: the vectorised sweep table,
-typed metrics in sizing."""
+the paper's combined batches, typed metrics in sizing, one zero-crossing routine."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from cditm.batch import Case, grid, simulate_many
+from cditm.batch import Case, grid, run_batch, simulate_many
 from cditm.config import Config
 
 T_END = 9.0
@@ -101,6 +101,56 @@ def test_sweep_lines_equal_the_element_by_element_grouping(sweep):
             assert list(m) == list(old)
             for name in m:
                 np.testing.assert_array_equal(m[name], old[name])
+
+
+# ---------------------------------------------------------------- the paper's batches
+
+
+def test_the_combined_paper_batch_equals_separate_batches():
+    """Studies and comparisons run as one batch (equal cases once) give what each gives
+    alone."""
+    from cditm.studies import paper as P
+    from cditm.studies.compare import comparison_cases, comparisons
+
+    fig4 = P.STUDIES[0]
+    picked = [P.Study(**{**fig4.__dict__, "values": (4.0, 6.0, 8.0)}),
+              P.Study(**{**P.STUDIES[2].__dict__, "values": (25.0, 54.0)})]
+    alone, _ = P.run_studies(picked, t_end=T_END, workers=2)
+    regular_alone, _ = P.compare_laws(P.regular_excitations(), P.LAWS, Config(), T_END,
+                                      workers=2, labels={4.0: "a", 8.0: "b"})
+    study_cases = P.study_cases(picked)
+    exc = P.regular_excitations()
+    cases = study_cases + comparison_cases(exc, P.LAWS, Config())
+    out = run_batch(cases, t_end=T_END, workers=2,
+                    keep_series=[False] * len(study_cases) + [True] * 4)
+    assert out.info["runs"] == len(cases) - 2  # Fig. 4 at 4 and 8 deg is Section V's run
+    together = P.evaluate_studies(out, picked)
+    for a, b in zip(alone, together, strict=True):
+        assert a.verdict == b.verdict
+        assert [c.observed for c in a.checks] == [c.observed for c in b.checks]
+        for name in ("psi_i_max", "psi_i_range", "psi_o_max", "psi_i_inertial_range"):
+            np.testing.assert_array_equal(a.metrics[name], b.metrics[name])
+    regular = comparisons(out, len(study_cases), exc, P.LAWS, Config(), T_END,
+                          labels={4.0: "a", 8.0: "b"})
+    for roll in exc:
+        for law in P.LAWS:
+            a, b = _no_wall(regular[roll].metrics[law]), _no_wall(
+                regular_alone[roll].metrics[law])
+            assert list(a) == list(b) and all(_same(a[k], b[k]) for k in a)
+        assert regular[roll].window == regular_alone[roll].window
+        for law in P.LAWS:
+            for name, y in regular_alone[roll].series[law].items():
+                np.testing.assert_array_equal(regular[roll].series[law][name], y)
+
+
+def test_swing_period_uses_the_packages_crossing_routine():
+    from cditm.metrics import mean_upcrossing_period
+    from cditm.studies.compare import swing_period
+
+    t = np.arange(0, 40, 0.01)
+    y = 3 * np.sin(2 * np.pi * t / 2.5 + 0.3) + 1.0
+    sel = t >= 5.0
+    assert swing_period(t, y, 5.0)["crossing"] == mean_upcrossing_period(t[sel], y[sel])
 
 
 # ---------------------------------------------------------------- sizing

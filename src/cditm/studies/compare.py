@@ -1,23 +1,124 @@
 """One scenario across tension laws, with vs without CDITM (model.md section 6).
 
-The reduction of a metric is ``1 - with / without`` against the law ``none`` (no taglines),
-for the peak magnitude ``max |psi_i|``, the variation range and the RMS of the crane-frame
-in-plane swing (and the same for the inertial swing).
+:func:`compare_laws` runs excitations under several laws as one batch and gives a
+:class:`Comparison` (metrics and series per law) per excitation; :func:`compare` is
+``cditm compare``; :func:`swing_period` measures a swing's period. The reduction of a metric
+is ``1 - with / without`` against the law ``none`` (no taglines), for the peak magnitude
+``max |psi_i|``, the variation range and the RMS of the crane-frame in-plane swing (and the
+same for the inertial swing).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
+from cditm.batch import BatchResult, Case, run_batch
 from cditm.config import Config, unknown_name_message
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation
 from cditm.laws import law_names
-from cditm.metrics import reduction
-from cditm.studies.paper import Comparison, compare_laws
+from cditm.metrics import mean_upcrossing_period, reduction
 
 REDUCTION_METRICS = ("peak", "range", "rms")
+T_END = 30.0  # s, the default duration (as the paper's figures)
+#: The series a :class:`Comparison` keeps per law.
+SERIES = ("psi_i", "psi_o", "psi_i_inertial", "T1", "T2", "T3", "theta1y")
+
+
+@dataclass
+class Comparison:
+    """With vs without CDITM under one excitation: metrics and (optionally) series."""
+
+    label: str
+    metrics: dict[str, dict[str, float]]  # law -> metric -> value
+    series: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)  # law -> name -> y
+    t: np.ndarray | None = None
+    window: tuple[float, float] = (0.0, 0.0)
+
+    def reduction(self, metric: str, law: str = "damping", base: str = "none") -> float:
+        """``1 - with/without`` of ``metric`` (``min`` metrics compare magnitudes)."""
+        return 1.0 - self.metrics[law][metric] / self.metrics[base][metric]
+
+
+def swing_period(t: np.ndarray, y: np.ndarray, start: float) -> dict[str, float]:
+    """Swing period after ``start``: from upward mean crossings and from the spectrum peak.
+
+    ``crossing``: mean interval between upward crossings of the mean (linear interpolation,
+    :func:`cditm.metrics.mean_upcrossing_period`); ``spectrum``: the period of the largest
+    peak of the Hann-windowed, 16x zero-padded amplitude spectrum (the mean removed). Both in
+    seconds; NaN when undefined.
+    """
+    sel = t >= start - 1e-12
+    t, y = np.asarray(t)[sel], np.asarray(y, dtype=float)[sel]
+    out = {"crossing": float("nan"), "spectrum": float("nan")}
+    if t.size < 8:
+        return out
+    out["crossing"] = mean_upcrossing_period(t, y)
+    z = y - y.mean()
+    dt = float(t[1] - t[0])
+    n = 16 * z.size
+    spec = np.abs(np.fft.rfft(z * np.hanning(z.size), n))
+    freq = np.fft.rfftfreq(n, dt)
+    if spec.size > 1 and np.any(spec[1:] > 0):
+        k = 1 + int(np.argmax(spec[1:]))
+        out["spectrum"] = float(1.0 / freq[k])
+    return out
+
+
+def metrics_of(batch: BatchResult, i: int) -> dict[str, float]:
+    """Every metric of case ``i`` of a batch, as floats (and its status)."""
+    out = {name: float(values[i]) for name, values in batch.metrics.items()}
+    out["status"] = float(batch.status[i])
+    return out
+
+
+def comparison_cases(excitations: dict[Any, Excitation | None], laws: Sequence[str],
+                     config: Config) -> list[Case]:
+    """One case per excitation and law, in that order (:func:`comparisons`)."""
+    return [Case(config, law, excitations[k], {"key": str(k), "law": law})
+            for k in excitations for law in laws]
+
+
+def comparisons(batch: BatchResult, first: int, excitations: dict[Any, Excitation | None],
+                laws: Sequence[str], config: Config, t_end: float, keep_series: bool = True,
+                labels: dict[Any, str] | None = None, window_start: float | None = None,
+                ) -> dict[Any, Comparison]:
+    """The :class:`Comparison` per excitation of the cases of :func:`comparison_cases`, found
+    in ``batch`` from case ``first`` on."""
+    out: dict[Any, Comparison] = {}
+    i = first
+    for k, exc in excitations.items():
+        comp = Comparison((labels or {}).get(k, str(k)), {})
+        for law in laws:
+            comp.metrics[law] = metrics_of(batch, i)
+            if keep_series:
+                comp.series[law] = batch.padded_series(i, SERIES)
+                comp.t = batch.t_full
+            i += 1
+        period = exc.period if exc is not None else config.period
+        ws = window_start if window_start is not None else min(period or 0.0, t_end)
+        comp.window = (float(ws), float(t_end))
+        out[k] = comp
+    return out
+
+
+def compare_laws(excitations: dict[Any, Excitation | None], laws: Sequence[str] = ("none",
+                 "damping"), config: Config | None = None, t_end: float = T_END,
+                 workers: int | None = None, progress: bool | None = None,
+                 keep_series: bool = True, labels: dict[Any, str] | None = None,
+                 window_start: float | None = None) -> tuple[dict[Any, Comparison], int]:
+    """Each excitation with every law: one :class:`Comparison` per excitation key."""
+    config = config or Config()
+    cases = comparison_cases(excitations, laws, config)
+    batch = run_batch(cases, t_end=t_end, workers=workers, progress=progress,
+                      keep_series=keep_series, window_start=window_start)
+    batch.require_complete("comparison")
+    return comparisons(batch, 0, excitations, laws, config, t_end, keep_series, labels,
+                       window_start), len(cases)
 
 
 def peak(metrics: dict[str, float], swing: str = "psi_i") -> float:

@@ -16,17 +16,24 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from cditm.batch import Case, require_complete, simulate_many
+from cditm.batch import STATUS_ERROR, BatchResult, Case, run_batch
 from cditm.config import Config
+from cditm.errors import SimulationError
 from cditm.excitation import Excitation
+from cditm.studies.compare import (
+    T_END,
+    Comparison,
+    compare_laws,
+    comparison_cases,
+    comparisons,
+    swing_period,
+)
 from cditm.studies.verdict import CheckResult, check, classify_trend, verdict
-
-T_END = 30.0  # s, as the paper's figures
 
 
 def _grid(start: float, stop: float, step: float) -> tuple[float, ...]:
@@ -224,6 +231,7 @@ SECTION_V: dict[str, dict[str, Any]] = {
 SEARCH_F1S = (10.0, 20.0, 40.0, 80.0, 160.0)
 SEARCH_DELTA_FRACTION = (0.25, 0.5, 0.75, 1.0)
 SEARCH_C_DAMP = (500.0, 2000.0, 8000.0, 20000.0)
+LAWS = ("none", "damping")  # without and with CDITM
 
 
 # ---------------------------------------------------------------------------------------
@@ -265,48 +273,6 @@ def evaluate_study(study: Study, x: Sequence[float], metrics: dict[str, np.ndarr
 
 
 @dataclass
-class Comparison:
-    """With vs without CDITM under one excitation: metrics and (optionally) series."""
-
-    label: str
-    metrics: dict[str, dict[str, float]]  # law -> metric -> value
-    series: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)  # law -> name -> y
-    t: np.ndarray | None = None
-    window: tuple[float, float] = (0.0, 0.0)
-
-    def reduction(self, metric: str, law: str = "damping", base: str = "none") -> float:
-        """``1 - with/without`` of ``metric`` (``min`` metrics compare magnitudes)."""
-        return 1.0 - self.metrics[law][metric] / self.metrics[base][metric]
-
-
-def swing_period(t: np.ndarray, y: np.ndarray, start: float) -> dict[str, float]:
-    """Swing period after ``start``: from upward mean crossings and from the spectrum peak.
-
-    ``crossing``: mean interval between upward crossings of the mean (linear interpolation);
-    ``spectrum``: the period of the largest peak of the Hann-windowed, 16x zero-padded
-    amplitude spectrum (the mean removed). Both in seconds; NaN when undefined.
-    """
-    sel = t >= start - 1e-12
-    t, y = np.asarray(t)[sel], np.asarray(y, dtype=float)[sel]
-    out = {"crossing": float("nan"), "spectrum": float("nan")}
-    if t.size < 8:
-        return out
-    z = y - y.mean()
-    up = np.flatnonzero((z[:-1] < 0) & (z[1:] >= 0))
-    if up.size >= 2:
-        tc = t[up] - z[up] * (t[up + 1] - t[up]) / (z[up + 1] - z[up])
-        out["crossing"] = float(np.mean(np.diff(tc)))
-    dt = float(t[1] - t[0])
-    n = 16 * z.size
-    spec = np.abs(np.fft.rfft(z * np.hanning(z.size), n))
-    freq = np.fft.rfftfreq(n, dt)
-    if spec.size > 1 and np.any(spec[1:] > 0):
-        k = 1 + int(np.argmax(spec[1:]))
-        out["spectrum"] = float(1.0 / freq[k])
-    return out
-
-
-@dataclass
 class PaperRun:
     """Everything :func:`run_paper` computed."""
 
@@ -332,60 +298,28 @@ class PaperRun:
         return out
 
 
-_SERIES = ("psi_i", "psi_o", "psi_i_inertial", "T1", "T2", "T3", "theta1y")
-
-
-def _metrics_of(ds: Any, i: int) -> dict[str, float]:
-    return {name: float(ds[name].values[i]) for name in ds.data_vars
-            if ds[name].dims == ("case",) and ds[name].dtype.kind == "f"}
-
-
-def compare_laws(excitations: dict[Any, Excitation | None], laws: Sequence[str] = ("none",
-                 "damping"), config: Config | None = None, t_end: float = T_END,
-                 workers: int | None = None, progress: bool | None = None,
-                 keep_series: bool = True, labels: dict[Any, str] | None = None,
-                 window_start: float | None = None) -> tuple[dict[Any, Comparison], int]:
-    """Each excitation with every law: one :class:`Comparison` per excitation key."""
-    config = config or Config()
-    keys = list(excitations)
-    cases = [Case(config, law, excitations[k], {"key": str(k), "law": law})
-             for k in keys for law in laws]
-    ds = simulate_many(cases, t_end=t_end, workers=workers, progress=progress,
-                       keep_series=keep_series, window_start=window_start)
-    require_complete(ds, "comparison")
-    out: dict[Any, Comparison] = {}
-    i = 0
-    for k in keys:
-        comp = Comparison((labels or {}).get(k, str(k)), {})
-        for law in laws:
-            comp.metrics[law] = _metrics_of(ds, i)
-            comp.metrics[law]["status"] = float(ds["status"].values[i])
-            if keep_series:
-                comp.series[law] = {n: ds[n].values[i] for n in _SERIES if n in ds}
-                comp.t = ds["t"].values
-            i += 1
-        exc = excitations[k]
-        period = exc.period if exc is not None else config.period
-        ws = window_start if window_start is not None else min(period or 0.0, t_end)
-        comp.window = (float(ws), float(t_end))
-        out[k] = comp
-    return out, len(cases)
-
-
 def _regular(config: Config, roll: float) -> Config:
     return config.replace(theta1x_amp=0.0, theta1y_amp=roll)
+
+
+def regular_excitations(base: Config | None = None) -> dict[float, Any]:
+    """Section V's regular roll (4 and 8 deg, no pitch) per roll amplitude [deg]."""
+    from cditm.excitation import RegularMotion
+
+    base = base or Config()
+    return {r: RegularMotion.from_config(_regular(base, r))
+            for r in SECTION_V["reduction"]["rolls"]}
+
+
+def _regular_labels() -> dict[float, str]:
+    return {r: f"roll {r:g} deg" for r in SECTION_V["reduction"]["rolls"]}
 
 
 def section_v_regular(workers: int | None = None, progress: bool | None = None,
                       t_end: float = T_END) -> tuple[dict[float, Comparison], int]:
     """Section V: 4 and 8 deg roll, with (damping law) vs without CDITM, with series."""
-    from cditm.excitation import RegularMotion
-
-    base = Config()
-    rolls = SECTION_V["reduction"]["rolls"]
-    excitations = {r: RegularMotion.from_config(_regular(base, r)) for r in rolls}
-    return compare_laws(excitations, ("none", "damping"), base, t_end, workers, progress,
-                        labels={r: f"roll {r:g} deg" for r in rolls})
+    return compare_laws(regular_excitations(), LAWS, Config(), t_end, workers, progress,
+                        labels=_regular_labels())
 
 
 def evaluate_reduction(regular: dict[float, Comparison]) -> dict[str, Any]:
@@ -464,20 +398,27 @@ def search_reduction(regular: dict[float, Comparison], workers: int | None = Non
     admissible if the law's demanded tension never went below zero.
     """
     cases = search_cases()
-    ds = simulate_many(cases, t_end=t_end, workers=workers, progress=progress,
-                       keep_series=False)
-    require_complete(ds, "reduction search")
+    batch = run_batch(cases, t_end=t_end, workers=workers, progress=progress,
+                      keep_series=False)
+    batch.require_complete("reduction search")
+    return evaluate_search(batch, cases, regular)
+
+
+def evaluate_search(batch: BatchResult, cases: Sequence[Case],
+                    regular: dict[float, Comparison]) -> dict[str, Any]:
+    """The search's table, best and gentlest setting from its batch (module docstring)."""
     scores: dict[tuple[float, float, float], list[float]] = {}
     admissible: dict[tuple[float, float, float], bool] = {}
+    metrics = batch.metrics
     for i, case in enumerate(cases):
         lab = case.labels
         key = (lab["F1s"], lab["delta_fraction"], lab["c_damp"])
         without = regular[lab["roll"]].metrics["none"]
-        ok = int(ds["status"].values[i]) == 0 and ds["tension_demand_min"].values[i] >= 0.0
+        ok = int(batch.status[i]) == 0 and metrics["tension_demand_min"][i] >= 0.0
         admissible[key] = admissible.get(key, True) and bool(ok)
         for metric in ("psi_i_max", "psi_i_min"):
             scores.setdefault(key, []).append(
-                1.0 - float(ds[metric].values[i]) / without[metric])
+                1.0 - float(metrics[metric][i]) / without[metric])
     table = []
     for key, reds in scores.items():
         table.append({"F1s": key[0], "delta1": key[0] * key[1], "delta_fraction": key[1],
@@ -518,9 +459,26 @@ def sea_state_comparison(factory: Callable[[int, int], Excitation],
     the crane-frame in-plane swing are smaller at every state, and the reduction of the range
     is smaller at the highest state than at the lowest.
     """
-    excitations = {s: factory(int(s), int(seed)) for s in states}
-    comps, n = compare_laws(excitations, ("none", "damping"), config, t_end, workers, progress,
-                            labels={s: f"sea state {s}" for s in states})
+    excitations = sea_excitations(factory, states, seed)
+    comps, _ = compare_laws(excitations, LAWS, config, t_end, workers, progress,
+                            labels=_sea_labels(states))
+    return evaluate_sea(comps, excitations, seed, t_end)
+
+
+def sea_excitations(factory: Callable[[int, int], Excitation],
+                    states: Sequence[int] = SECTION_V["sea"]["states"],
+                    seed: int = SECTION_V["sea"]["seed"]) -> dict[int, Excitation]:
+    """The irregular motion of each sea state."""
+    return {s: factory(int(s), int(seed)) for s in states}
+
+
+def _sea_labels(states: Sequence[int]) -> dict[int, str]:
+    return {s: f"sea state {s}" for s in states}
+
+
+def evaluate_sea(comps: dict[int, Comparison], excitations: dict[int, Excitation], seed: int,
+                 t_end: float) -> dict[str, Any]:
+    """The sea-state claim's rows and verdict (:func:`sea_state_comparison`)."""
     rows, passed = [], []
     for s, comp in comps.items():
         r_range, r_rms = comp.reduction("psi_i_range"), comp.reduction("psi_i_rms")
@@ -533,25 +491,37 @@ def sea_state_comparison(factory: Callable[[int, int], Excitation],
     labels = {s: str(e.describe().get("label", e.describe())) for s, e in excitations.items()}
     return {"available": True, "rows": rows, "comparisons": comps, "seed": seed,
             "excitations": labels,
-            "n_cases": n, "t_end": t_end, "verdict": verdict(passed)}
+            "n_cases": len(LAWS) * len(comps), "t_end": t_end, "verdict": verdict(passed)}
+
+
+def study_cases(studies: Sequence[Study] = STUDIES, base: Config | None = None) -> list[Case]:
+    """Every study's sweep, one case per value, study after study."""
+    return [c for s in studies for c in s.cases(base)]
+
+
+def evaluate_studies(batch: BatchResult, studies: Sequence[Study] = STUDIES,
+                     first: int = 0) -> list[StudyResult]:
+    """Each study's checks and verdict from its cases in ``batch`` (from case ``first`` on)."""
+    out, i = [], first
+    metrics = batch.metrics
+    for s in studies:
+        sl = slice(i, i + len(s.values))
+        out.append(evaluate_study(s, np.asarray(s.values), {n: v[sl] for n, v in
+                                                            metrics.items()},
+                                  batch.status[sl]))
+        i += len(s.values)
+    return out
 
 
 def run_studies(studies: Sequence[Study] = STUDIES, t_end: float = T_END,
                 workers: int | None = None, progress: bool | None = None,
                 base: Config | None = None) -> tuple[list[StudyResult], int]:
     """Run every study's sweep in one batch (metrics only) and evaluate it."""
-    cases = [c for s in studies for c in s.cases(base)]
-    ds = simulate_many(cases, t_end=t_end, workers=workers, progress=progress,
-                       keep_series=False)
-    require_complete(ds, "paper study")
-    out, i = [], 0
-    names = [n for n in ds.data_vars if ds[n].dims == ("case",) and ds[n].dtype.kind == "f"]
-    for s in studies:
-        sl = slice(i, i + len(s.values))
-        metrics = {n: ds[n].values[sl] for n in names}
-        out.append(evaluate_study(s, np.asarray(s.values), metrics, ds["status"].values[sl]))
-        i += len(s.values)
-    return out, len(cases)
+    cases = study_cases(studies, base)
+    batch = run_batch(cases, t_end=t_end, workers=workers, progress=progress,
+                      keep_series=False)
+    batch.require_complete("paper study")
+    return evaluate_studies(batch, studies), len(cases)
 
 
 def sea_available() -> bool:
@@ -561,23 +531,89 @@ def sea_available() -> bool:
     return importlib.util.find_spec("cditm.sea") is not None
 
 
+@dataclass
+class FirstPart:
+    """Section IV and the Section V comparisons (everything the figures need)."""
+
+    studies: list[StudyResult]
+    regular: dict[float, Comparison]
+    sea: dict[str, Any]
+    cases: int
+    runs: int
+
+
+def run_first_part(t_end: float = T_END, workers: int | None = None,
+                   progress: bool | None = None,
+                   sea_factory: Callable[[int, int], Excitation] | None = None) -> FirstPart:
+    """The studies, the regular-roll and the sea-state comparisons.
+
+    The studies and the regular-roll comparison are one batch (it keeps every core busy to
+    its end, and a study case that is also a comparison case, Fig. 4 at 4 and 8 deg roll,
+    runs once), while a side thread makes the sea states' motion; then the sea states. Series
+    are kept for the comparisons only.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    base = Config()
+    regular_exc = regular_excitations(base)
+    parts = [("paper study", study_cases()),
+             ("comparison", comparison_cases(regular_exc, LAWS, base))]
+    with ThreadPoolExecutor(1) as side:
+        sea_job = side.submit(sea_excitations, sea_factory) if sea_factory else None
+        batch = run_batch([c for _, part in parts for c in part], t_end=t_end, workers=workers,
+                          progress=progress,
+                          keep_series=[what == "comparison" for what, part in parts
+                                       for _ in part])
+        sea_exc = sea_job.result() if sea_job is not None else {}
+    _require_parts(batch, parts)
+    regular = comparisons(batch, len(parts[0][1]), regular_exc, LAWS, base, t_end,
+                          labels=_regular_labels())
+    runs = batch.info["runs"]
+    sea: dict[str, Any] = {"available": False, "n_cases": 0}
+    if sea_job is not None:
+        sea_cases = comparison_cases(sea_exc, LAWS, base)
+        sea_batch = run_batch(sea_cases, t_end=t_end, workers=workers, progress=progress)
+        _require_parts(sea_batch, [("comparison", sea_cases)])
+        sea = evaluate_sea(comparisons(sea_batch, 0, sea_exc, LAWS, base, t_end,
+                                       labels=_sea_labels(list(sea_exc))),
+                           sea_exc, SECTION_V["sea"]["seed"], t_end)
+        runs += sea_batch.info["runs"]
+    return FirstPart(evaluate_studies(batch), regular, sea, len(batch) + sea["n_cases"], runs)
+
+
+def _require_parts(batch: BatchResult, parts: Sequence[tuple[str, Sequence[Case]]]) -> None:
+    """:func:`~cditm.batch.require_complete`, naming the part a failed case belongs to."""
+    if batch.info.get("interrupted"):
+        raise KeyboardInterrupt
+    first = 0
+    for what, part in parts:
+        failed = np.flatnonzero(batch.status[first:first + len(part)] == STATUS_ERROR)
+        if failed.size:
+            raise SimulationError(f"{what}: {batch.message[first + failed[0]]}")
+        first += len(part)
+
+
 def run_paper(workers: int | None = None, progress: bool | None = None,
               t_end: float = T_END,
-              sea_factory: Callable[[int, int], Excitation] | None = None) -> PaperRun:
-    """Run Section IV and V and evaluate every claim."""
+              sea_factory: Callable[[int, int], Excitation] | None = None,
+              on_first_part: Callable[[FirstPart], None] | None = None) -> PaperRun:
+    """Run Section IV and V and evaluate every claim.
+
+    Two batches: :func:`run_first_part`, then the 76 % search. ``on_first_part`` is called
+    in between (the report starts drawing the figures then, while the search runs).
+    """
     started = time.perf_counter()
-    studies, n_studies = run_studies(t_end=t_end, workers=workers, progress=progress)
-    regular, n_regular = section_v_regular(workers, progress, t_end)
-    search = search_reduction(regular, workers, progress, t_end)
     if sea_factory is None and sea_available():
         sea_factory = default_sea_factory()
-    if sea_factory is not None:
-        sea = sea_state_comparison(sea_factory, t_end=t_end, workers=workers,
-                                   progress=progress)
-    else:
-        sea = {"available": False, "n_cases": 0}
-    n = n_studies + n_regular + search["n_cases"] + sea["n_cases"]
+    first = run_first_part(t_end, workers, progress, sea_factory)
+    if on_first_part is not None:
+        on_first_part(first)
+    search = search_reduction(first.regular, workers, progress, t_end)
+    n = first.cases + search["n_cases"]
     stats = {"cases": n, "simulated_s": n * t_end,
-             "simulation_wall_s": time.perf_counter() - started}
-    return PaperRun(studies, regular, evaluate_reduction(regular), evaluate_period(regular),
-                    evaluate_tension(regular), search, sea, stats)
+             "simulation_wall_s": time.perf_counter() - started,
+             "runs": first.runs + search["n_cases"]}
+    regular = first.regular
+    return PaperRun(first.studies, regular, evaluate_reduction(regular),
+                    evaluate_period(regular), evaluate_tension(regular), search, first.sea,
+                    stats)
