@@ -20,6 +20,7 @@ SCRIPTS = {
     "engines": ["bench_engines.py", "--no-cartesian"],
     "winch": ["bench_winch.py"],
     "irregular": ["bench_irregular.py"],
+    "paper": ["bench_paper.py"],
 }
 
 

@@ -1,9 +1,11 @@
 """What made the studies faster changes none of their results: the vectorised sweep table,
-the paper's combined batches, typed metrics in sizing, one zero-crossing routine."""
+the paper's combined batches, figures drawn again or in other processes, typed metrics in
+sizing, one zero-crossing routine."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -151,6 +153,104 @@ def test_swing_period_uses_the_packages_crossing_routine():
     y = 3 * np.sin(2 * np.pi * t / 2.5 + 0.3) + 1.0
     sel = t >= 5.0
     assert swing_period(t, y, 5.0)["crossing"] == mean_upcrossing_period(t[sel], y[sel])
+
+
+# ---------------------------------------------------------------- figures
+
+
+def _series(n=301, a=10.0):
+    t = np.linspace(0, 30, n)
+    return t, {law: {"psi_i": k * np.sin(t), "psi_i_inertial": 0.3 * np.sin(t),
+                     "T2": np.full_like(t, 10.0) if law == "with" else np.zeros_like(t)}
+               for law, k in (("without", a), ("with", 0.8 * a))}
+
+
+def _sweep(n=5, scale=1.0):
+    x = np.arange(float(n))
+    m = {f"{sw}_{q}": scale * (1 + x) * (2 if sw == "psi_o" else 1)
+         for sw in ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial")
+         for q in ("max", "range")}
+    return x, [("damping law", m)]
+
+
+def _jobs(folder: Path) -> dict:
+    x1, l1 = _sweep(5, 1.0)
+    x2, l2 = _sweep(9, 300.0)
+    t, s = _series()
+    t2, s2 = _series(201, 2.0)
+    return {
+        "a": ("a.png", "sweep", (x1, l1, folder / "a.png", "F1s [N]", ("psi_i", "psi_o"),
+                                 "first"), {"inertial": True}),
+        "b": ("b.png", "sweep", (x2, l2, folder / "b.png", "L_MN [m]", ("psi_i", "psi_o"),
+                                 ""), {"inertial": False}),
+        "c": ("c.png", "comparison", (t, s, folder / "c.png", (6.0, 30.0), "x",
+                                      (7.94, 13.94)), {}),
+        "d": ("d.png", "comparison", (t2, s2, folder / "d.png", (3.0, 30.0), ""), {}),
+    }
+
+
+def _pixels(path: Path) -> np.ndarray:
+    from cditm.plotting import _pyplot
+
+    return _pyplot().imread(path)
+
+
+def test_figures_drawn_again_or_elsewhere_are_the_fresh_ones(tmp_path):
+    from cditm.studies.plotting import render, reusing_figures
+    from cditm.studies.report import FigurePool
+
+    fresh, reused, pooled = (tmp_path / n for n in ("fresh", "reused", "pooled"))
+    for d in (fresh, reused, pooled):
+        d.mkdir()
+    second = ("b", "d")  # drawn on the figures of "a" and "c" when reusing
+    for key in second:
+        _, kind, args, kwargs = _jobs(fresh)[key]
+        render(kind, args, kwargs)
+    reusing_figures(True)
+    try:
+        for _, kind, args, kwargs in _jobs(reused).values():
+            render(kind, args, kwargs)
+    finally:
+        reusing_figures(False)
+    pool = FigurePool(2)
+    try:
+        pool.submit({k: v for k, v in _jobs(pooled).items() if k in second})
+        names = pool.finish()
+    finally:
+        pool.close()
+    assert names == {"b": "b.png", "d": "d.png"} and pool.drawing_s > 0
+    for name in ("b.png", "d.png"):
+        np.testing.assert_array_equal(_pixels(reused / name), _pixels(fresh / name))
+        np.testing.assert_array_equal(_pixels(pooled / name), _pixels(fresh / name))
+
+
+def test_figure_texts_stay_inside_the_figure(tmp_path, monkeypatch):
+    from cditm.studies import plotting as ps
+
+    figs = []
+
+    def keep(fig, path, dpi=90):
+        fig.canvas.draw()
+        figs.append(fig)
+        return Path(path)
+
+    monkeypatch.setattr(ps, "_save", keep)
+    for key in ("a", "c"):
+        _, kind, args, kwargs = _jobs(tmp_path)[key]
+        ps.render(kind, args, kwargs)
+    x, lines = _sweep(5)
+    ps.plot_sweep(x, lines * 20, tmp_path / "many.png", "F1s [N]", title="many")
+    for fig in figs:
+        box = fig.bbox
+        renderer = fig.canvas.get_renderer()
+        for ax in fig.axes:
+            tight = ax.get_tightbbox(renderer)
+            assert tight.x0 >= box.x0 - 1 and tight.x1 <= box.x1 + 1, fig
+            assert tight.y0 >= box.y0 - 1 and tight.y1 <= box.y1 + 1, fig
+        for legend in fig.legends:
+            lb = legend.get_window_extent(renderer)
+            assert lb.x0 >= box.x0 and lb.x1 <= box.x1 and lb.y0 >= box.y0
+        ps._pyplot().close(fig)
 
 
 # ---------------------------------------------------------------- sizing

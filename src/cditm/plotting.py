@@ -109,10 +109,14 @@ def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
     return save_figure(fig, path, dpi=120)
 
 
-def save_figure(fig: Any, path: str | Path, dpi: int = 120, option: str = "--plot") -> Path:
-    """Write ``fig`` to ``path`` (format from the extension) atomically, then close it."""
+def save_figure(fig: Any, path: str | Path, dpi: int = 120, option: str = "--plot",
+                **savefig: Any) -> Path:
+    """Write ``fig`` to ``path`` (format from the extension) atomically, then close it.
+
+    ``savefig`` goes to ``Figure.savefig`` (e.g. ``pil_kwargs`` for a PNG).
+    """
     path = check_figure_path(path, option)
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format=path.suffix.lstrip(".").lower(), dpi=dpi)
+        fig.savefig(tmp, format=path.suffix.lstrip(".").lower(), dpi=dpi, **savefig)
     _pyplot().close(fig)
     return path

@@ -2,10 +2,17 @@
 
 matplotlib comes through :mod:`cditm.plotting` (Agg backend); only the plotting modules
 import it. Every figure is written atomically.
+
+Layout: the sweep and comparison figures place their axes from margins measured on the few
+texts whose size varies (tick labels, legends, colorbar labels) instead of matplotlib's
+constrained layout, which draws every text twice more to find them: a figure then costs one
+draw. :func:`render` draws a figure from a picklable job, for a process pool
+(:mod:`cditm.studies.report` draws the paper's figures in parallel).
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -15,10 +22,20 @@ import numpy as np
 from cditm.plotting import ZERO_ATOL_DEG, _pyplot, save_figure, snap_zero
 
 SWING_LABELS = {"psi_i": "in-plane swing psi_i", "psi_o": "out-of-plane swing psi_o"}
+DPI = 90  # the studies' figures: created and written at this resolution
+TICK_PAD_IN = 0.10  # tick length and padding to the tick labels [in]
+TICK_LABEL_IN = 0.15  # height of a tick label at the default 10 pt font [in]
+LABEL_IN = 0.20  # an axis label at the default 10 pt font and its padding [in]
+TITLE_IN = 0.22  # a panel title (9 pt) and its padding [in]
+SUPTITLE_IN = 0.24  # the figure title (10 pt) and its padding [in]
+EDGE_IN = 0.05  # blank border of the figure [in]
+CBAR_IN, CBAR_GAP_IN = 0.15, 0.15  # colorbar width and its gap to the axes [in]
 
 
-def _save(fig: Any, path: str | Path, dpi: int = 90) -> Path:
-    return save_figure(fig, path, dpi=dpi, option="figure")
+def _save(fig: Any, path: str | Path, dpi: int = DPI) -> Path:
+    # zlib level 1: a third less time than the default 6 for 5-10 % larger files
+    png = {"pil_kwargs": {"compress_level": 1}} if str(path).lower().endswith(".png") else {}
+    return save_figure(fig, path, dpi=dpi, option="figure", **png)
 
 
 #: Above this many lines a sweep figure colours them by a colormap with a colorbar
@@ -40,6 +57,110 @@ def _mark_all_zero(ax: Any, ys: Sequence[np.ndarray]) -> None:
                 va="center", transform=ax.transAxes, fontsize=8, color="0.35")
 
 
+# ---------------------------------------------------------------------------------------
+# figures drawn again (a process drawing many figures of the same kind)
+
+#: Figures kept for reuse by :func:`reusing_figures` (layout key -> figure and axes).
+_REUSE: dict[Any, tuple[Any, np.ndarray]] | None = None
+
+
+def reusing_figures(on: bool = True) -> None:
+    """Draw later figures of the same kind and layout on one figure, cleared in between.
+
+    Creating the axes and their ticks is a quarter of a figure's cost; a process that draws
+    many figures (the paper report's) turns this on. The images are the same as fresh ones.
+    """
+    global _REUSE
+    _REUSE = {} if on else None
+
+
+def _figure(key: Any, reusable: bool, make: Any) -> tuple[Any, np.ndarray]:
+    """A new figure from ``make()``, or the kept one of ``key`` cleared
+    (:func:`reusing_figures`)."""
+    if _REUSE is None or not reusable:
+        return make()
+    if key in _REUSE:
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+        fig, axes = _REUSE[key]
+        FigureCanvasAgg(fig)  # saving closed it (pyplot detached its canvas)
+        _clear(fig, axes)
+        return fig, axes
+    _REUSE[key] = make()
+    return _REUSE[key]
+
+
+def _clear(fig: Any, axes: np.ndarray) -> None:
+    """Remove what a previous figure drew, keeping the axes and their ticks."""
+    for legend in list(fig.legends):
+        legend.remove()
+    if fig._suptitle is not None:  # matplotlib has no public way to drop the title
+        fig._suptitle.remove()
+        fig._suptitle = None
+    for ax in axes.ravel():
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
+        for artist in [*ax.lines, *ax.patches, *ax.texts, *ax.collections]:
+            artist.remove()
+        ax.set_prop_cycle(None)
+        ax.relim()
+        ax.autoscale(True)
+
+
+# ---------------------------------------------------------------------------------------
+# measured layout
+
+
+_WIDTHS: dict[tuple[str, Any, float], float] = {}  # (text, font, dpi) -> width [px]
+
+
+def _text_width_in(fig: Any, texts: Sequence[str], size: float) -> float:
+    """Width of the widest of ``texts`` at font ``size`` [in] (0 for none).
+
+    Widths are kept: tick labels repeat from figure to figure.
+    """
+    from matplotlib.font_manager import FontProperties
+
+    prop = FontProperties(size=size)
+    widths = []
+    for text in texts:
+        key = (text, prop, fig.dpi)
+        if text and key not in _WIDTHS:
+            renderer = fig.canvas.get_renderer()
+            _WIDTHS[key] = renderer.get_text_width_height_descent(text, prop, ismath=False)[0]
+        if text:
+            widths.append(_WIDTHS[key])
+    return max(widths, default=0.0) / fig.dpi
+
+
+def _ytick_width_in(ax: Any) -> float:
+    """Width of the widest y tick label ``ax`` draws at its present size [in]."""
+    import matplotlib as mpl
+    from matplotlib.font_manager import FontProperties
+
+    lo, hi = sorted(ax.get_ylim())
+    tol = 1e-9 * (hi - lo)
+    locs = [v for v in ax.yaxis.get_majorticklocs() if lo - tol <= v <= hi + tol]
+    labels = ax.yaxis.get_major_formatter().format_ticks(locs)
+    size = FontProperties(size=mpl.rcParams["ytick.labelsize"]).get_size_in_points()
+    return _text_width_in(ax.figure, labels, size)
+
+
+def _legend_size_in(fig: Any, legend: Any) -> tuple[float, float]:
+    """Width and height of ``legend`` [in] (its own texts only: no full draw)."""
+    box = legend.get_window_extent(fig.canvas.get_renderer())
+    return box.width / fig.dpi, box.height / fig.dpi
+
+
+def _left_in(axes: Sequence[Any]) -> float:
+    """Room left of a column of axes: its widest y tick labels and the y label [in]."""
+    return max(_ytick_width_in(ax) for ax in axes) + TICK_PAD_IN + LABEL_IN
+
+
+# ---------------------------------------------------------------------------------------
+# sweeps
+
+
 def plot_sweep(x: Sequence[float], lines: Sequence[tuple[str, dict[str, Any]]],
                path: str | Path, xlabel: str, swings: Sequence[str] = ("psi_i", "psi_o"),
                title: str = "", inertial: bool = False,
@@ -54,58 +175,136 @@ def plot_sweep(x: Sequence[float], lines: Sequence[tuple[str, dict[str, Any]]],
     """
     plt = _pyplot()
     many = len(lines) > max_legend
-    fig, axes = plt.subplots(len(swings), 2, figsize=(10.5 if many else 9.5, 3.0 * len(swings)),
-                             squeeze=False, layout="constrained")
-    if many:
-        cmap = plt.get_cmap("viridis")
-        colours = [cmap(k / max(len(lines) - 1, 1)) for k in range(len(lines))]
-    else:
-        cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-        colours = [cycle[k % len(cycle)] for k in range(len(lines))]
+    fig, axes = _figure(("sweep", len(swings)), not many, lambda: plt.subplots(
+        len(swings), 2, figsize=(10.5 if many else 9.5, 3.0 * len(swings)), squeeze=False,
+        dpi=DPI))
+    colours = _sweep_colours(plt, len(lines), many)
     for row, swing in enumerate(swings):
         for col, metric in enumerate(("max", "range")):
-            ax = axes[row, col]
-            drawn = []
-            for k, (label, metrics) in enumerate(lines):
-                y = snap_zero(metrics[f"{swing}_{metric}"])
-                drawn.append(y)
-                ax.plot(x, y, "o-", ms=2 if many else 3, lw=1.0 if many else 1.4,
-                        color=colours[k],
-                        label=f"{label} (crane frame)" if inertial else label)
-                key = f"{swing}_inertial_{metric}"
-                if inertial and key in metrics:
-                    yi = snap_zero(metrics[key])
-                    drawn.append(yi)
-                    ax.plot(x, yi, "s--", ms=2.5, lw=1.0, color=colours[k], alpha=0.7,
-                            label=f"{label} (inertial)")
-            _mark_all_zero(ax, drawn)
-            name = "maximum value" if metric == "max" else "variation range"
-            ax.set_title(f"{SWING_LABELS.get(swing, swing)}: {name}", fontsize=9)
-            ax.set_ylabel("[deg]")
-            ax.set_xlabel(xlabel)
-            ax.grid(alpha=0.3)
-    if many:
-        from matplotlib.cm import ScalarMappable
-        from matplotlib.colors import BoundaryNorm, ListedColormap
-
-        n = len(lines)
-        norm = BoundaryNorm(np.arange(n + 1) - 0.5, n)
-        sm = ScalarMappable(norm=norm, cmap=ListedColormap(colours))
-        ticks = _colorbar_ticks(n)
-        cbar = fig.colorbar(sm, ax=axes.ravel().tolist(), ticks=ticks, aspect=40)
-        cbar.ax.set_yticklabels([lines[k][0] for k in ticks], fontsize=7)
-        cbar.ax.minorticks_off()
-        labelled = "all labelled" if len(ticks) == n else f"{len(ticks)} labelled"
-        style = "; solid: crane frame, dashed: inertial" if inertial else ""
-        cbar.set_label(f"{n} lines ({labelled}){style}", fontsize=8)
-    else:
-        handles, labels = axes[0, 0].get_legend_handles_labels()
-        if handles:
-            fig.legend(handles, labels, loc="outside lower center", fontsize=7,
-                       ncol=min(len(handles), 4), frameon=False)
+            _sweep_panel(axes[row, col], x, lines, swing, metric, colours, inertial, many,
+                         xlabel)
+    cbar, right = _sweep_colorbar(fig, lines, colours, inertial) if many else (None, EDGE_IN)
+    bottom = 0.0 if many else _sweep_legend(fig, axes)
     if title:
-        fig.suptitle(title, fontsize=10)
+        fig.suptitle(title, fontsize=10, y=1.0 - EDGE_IN / fig.get_figheight(), va="top")
+    _place_grid(fig, axes, right, bottom, SUPTITLE_IN if title else 0.0)
+    if cbar is not None:
+        _align_colorbar(fig, axes, cbar)
     return _save(fig, path)
+
+
+def _sweep_colours(plt: Any, n: int, many: bool) -> list[Any]:
+    if many:
+        cmap = plt.get_cmap("viridis")
+        return [cmap(k / max(n - 1, 1)) for k in range(n)]
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    return [cycle[k % len(cycle)] for k in range(n)]
+
+
+def _sweep_panel(ax: Any, x: Sequence[float], lines: Sequence[tuple[str, dict[str, Any]]],
+                 swing: str, metric: str, colours: list[Any], inertial: bool, many: bool,
+                 xlabel: str) -> None:
+    """One panel: ``swing``'s ``metric`` of every line (and the inertial one, dashed)."""
+    drawn = []
+    for k, (label, metrics) in enumerate(lines):
+        y = snap_zero(metrics[f"{swing}_{metric}"])
+        drawn.append(y)
+        ax.plot(x, y, "o-", ms=2 if many else 3, lw=1.0 if many else 1.4, color=colours[k],
+                label=f"{label} (crane frame)" if inertial else label)
+        key = f"{swing}_inertial_{metric}"
+        if inertial and key in metrics:
+            yi = snap_zero(metrics[key])
+            drawn.append(yi)
+            ax.plot(x, yi, "s--", ms=2.5, lw=1.0, color=colours[k], alpha=0.7,
+                    label=f"{label} (inertial)")
+    _mark_all_zero(ax, drawn)
+    name = "maximum value" if metric == "max" else "variation range"
+    # y given: the title stays at the top of the axes (matplotlib's search for top-side
+    # ticks in the way costs a tenth of the figure; there are none)
+    ax.set_title(f"{SWING_LABELS.get(swing, swing)}: {name}", fontsize=9, y=1.0)
+    ax.set_ylabel("[deg]")
+    ax.set_xlabel(xlabel)
+    ax.grid(alpha=0.3)
+
+
+def _sweep_legend(fig: Any, axes: np.ndarray) -> float:
+    """The legend below the axes, in as many columns (<= 4) as fit; its height [in]."""
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    if not handles:
+        return 0.0
+    width = fig.get_figwidth() - 2 * EDGE_IN
+    for ncol in range(min(len(handles), 4), 0, -1):
+        legend = fig.legend(handles, labels, loc="lower center", fontsize=7, ncol=ncol,
+                            frameon=False, bbox_to_anchor=(0.5, EDGE_IN / fig.get_figheight()))
+        w, h = _legend_size_in(fig, legend)
+        if w <= width or ncol == 1:
+            return h
+        legend.remove()
+    return 0.0  # pragma: no cover - the loop always returns
+
+
+def _sweep_colorbar(fig: Any, lines: Sequence[tuple[str, Any]], colours: list[Any],
+                    inertial: bool) -> tuple[Any, float]:
+    """The colorbar naming some of many lines, right of the axes; the room it needs [in]."""
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+
+    n = len(lines)
+    norm = BoundaryNorm(np.arange(n + 1) - 0.5, n)
+    sm = ScalarMappable(norm=norm, cmap=ListedColormap(colours))
+    ticks = _colorbar_ticks(n)
+    cax = fig.add_axes((0.9, 0.1, 0.01, 0.8))  # placed by _align_colorbar
+    cbar = fig.colorbar(sm, cax=cax, ticks=ticks)
+    names = [lines[k][0] for k in ticks]
+    cbar.ax.set_yticklabels(names, fontsize=7)
+    cbar.ax.minorticks_off()
+    labelled = "all labelled" if len(ticks) == n else f"{len(ticks)} labelled"
+    style = "; solid: crane frame, dashed: inertial" if inertial else ""
+    cbar.set_label(f"{n} lines ({labelled}){style}", fontsize=8)
+    # gap, bar, tick labels, the rotated label and the edge
+    return cbar, (CBAR_GAP_IN + CBAR_IN + TICK_PAD_IN + _text_width_in(fig, names, 7)
+                  + LABEL_IN + EDGE_IN)
+
+
+def _align_colorbar(fig: Any, axes: np.ndarray, cbar: Any) -> None:
+    """The colorbar beside the axes, as tall as all of them."""
+    top = axes[0, -1].get_position()
+    low = axes[-1, -1].get_position()
+    w = fig.get_figwidth()
+    cbar.ax.set_position((low.x1 + CBAR_GAP_IN / w, low.y0, CBAR_IN / w, top.y1 - low.y0))
+
+
+def _place_grid(fig: Any, axes: np.ndarray, right_in: float, bottom_in: float,
+                title_in: float) -> None:
+    """Axes on a grid with room for every label, legend and title [inches from the edges].
+
+    Twice: the tick labels (hence the margins) may change with the axes' size.
+    """
+    for _ in range(2):
+        _grid_once(fig, axes, right_in, bottom_in, title_in)
+
+
+def _grid_once(fig: Any, axes: np.ndarray, right_in: float, bottom_in: float,
+               title_in: float) -> None:
+    w, h = fig.get_figwidth(), fig.get_figheight()
+    rows, cols = axes.shape
+    left = EDGE_IN + _left_in(axes[:, 0])
+    gap_x = _left_in(axes[:, 1:].ravel()) + 0.15 if cols > 1 else 0.0
+    below = TICK_PAD_IN + TICK_LABEL_IN + LABEL_IN  # x tick labels and x label under a row
+    top = EDGE_IN + title_in + TITLE_IN
+    bottom = EDGE_IN + bottom_in + below
+    gap_y = below + TITLE_IN + 0.05
+    ax_w = (w - left - right_in - (cols - 1) * gap_x) / cols
+    ax_h = (h - top - bottom - (rows - 1) * gap_y) / rows
+    for r in range(rows):
+        for c in range(cols):
+            x0 = left + c * (ax_w + gap_x)
+            y0 = h - top - (r + 1) * ax_h - r * gap_y
+            axes[r, c].set_position((x0 / w, y0 / h, ax_w / w, ax_h / h))
+
+
+# ---------------------------------------------------------------------------------------
+# comparisons
 
 
 def plot_comparison(t: np.ndarray, series: dict[str, dict[str, np.ndarray]], path: str | Path,
@@ -118,9 +317,9 @@ def plot_comparison(t: np.ndarray, series: dict[str, dict[str, np.ndarray]], pat
     """
     plt = _pyplot()
     with_tension = any("T2" in s and np.any(s["T2"] > 0) for s in series.values())
-    fig, axes = plt.subplots(2 if with_tension else 1, 1,
-                             figsize=(11.5, 6 if with_tension else 3.6),
-                             sharex=True, squeeze=False, layout="constrained")
+    fig, axes = _figure(("comparison", with_tension), True, lambda: plt.subplots(
+        2 if with_tension else 1, 1, figsize=(11.5, 6 if with_tension else 3.6), sharex=True,
+        squeeze=False, dpi=DPI))
     ax = axes[0, 0]
     for law, s in series.items():
         (line,) = ax.plot(t, snap_zero(s["psi_i"]), lw=1.3, label=f"{law}: psi_i (crane frame)")
@@ -136,22 +335,55 @@ def plot_comparison(t: np.ndarray, series: dict[str, dict[str, np.ndarray]], pat
     ax.grid(alpha=0.3)
     legend = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "fontsize": 8,
               "borderaxespad": 0.0}
-    ax.legend(**legend)
+    legends = [ax.legend(**legend)]
     if with_tension:
-        ax2 = axes[1, 0]
-        for law, s in series.items():
-            if np.any(s["T2"] > 0):
-                ax2.plot(t, s["T2"], lw=1.1, label=f"{law}: T2 (tagline II)")
-        if band is not None:
-            ax2.axhspan(*band, color="tab:orange", alpha=0.1,
-                        label=f"paper's band of II ({band[0]:g}-{band[1]:g} N)")
-        ax2.set_ylabel("tension [N]")
-        ax2.grid(alpha=0.3)
-        ax2.legend(**legend)
+        legends.append(_tension_panel(axes[1, 0], t, series, band, legend))
     axes[-1, 0].set_xlabel("time t [s]")
     if title:
-        fig.suptitle(title, fontsize=10)
+        fig.suptitle(title, fontsize=10, y=1.0 - EDGE_IN / fig.get_figheight(), va="top")
+    _place_column(fig, axes[:, 0], legends, SUPTITLE_IN if title else 0.0)
     return _save(fig, path)
+
+
+def _tension_panel(ax: Any, t: np.ndarray, series: dict[str, dict[str, np.ndarray]],
+                   band: tuple[float, float] | None, legend: dict[str, Any]) -> Any:
+    """Tension of tagline II per law (laws that pull), and the paper's band."""
+    for law, s in series.items():
+        if np.any(s["T2"] > 0):
+            ax.plot(t, s["T2"], lw=1.1, label=f"{law}: T2 (tagline II)")
+    if band is not None:
+        ax.axhspan(*band, color="tab:orange", alpha=0.1,
+                   label=f"paper's band of II ({band[0]:g}-{band[1]:g} N)")
+    ax.set_ylabel("tension [N]")
+    ax.grid(alpha=0.3)
+    return ax.legend(**legend)
+
+
+def _place_column(fig: Any, axes: Sequence[Any], legends: Sequence[Any],
+                  title_in: float) -> None:
+    """A column of axes sharing x, each legend right of its axes, all inside the figure.
+
+    Twice: the tick labels (hence the margins) may change with the axes' size.
+    """
+    for _ in range(2):
+        _column_once(fig, axes, legends, title_in)
+
+
+def _column_once(fig: Any, axes: Sequence[Any], legends: Sequence[Any],
+                 title_in: float) -> None:
+    w, h = fig.get_figwidth(), fig.get_figheight()
+    left = EDGE_IN + _left_in(axes)
+    legend_w = max(_legend_size_in(fig, lg)[0] for lg in legends)
+    # the legend starts at 1.01 axes widths: left + 1.01 ax_w + legend_w <= w - edge
+    ax_w = (w - EDGE_IN - left - legend_w) / 1.01
+    top = EDGE_IN + title_in + 0.05
+    bottom = EDGE_IN + TICK_PAD_IN + TICK_LABEL_IN + LABEL_IN
+    gap = 0.12
+    n = len(axes)
+    ax_h = (h - top - bottom - (n - 1) * gap) / n
+    for r, ax in enumerate(axes):
+        y0 = h - top - (r + 1) * ax_h - r * gap
+        ax.set_position((left / w, y0 / h, ax_w / w, ax_h / h))
 
 
 def plot_reduction(rows: Sequence[dict[str, Any]], path: str | Path, title: str = "") -> Path:
@@ -193,3 +425,17 @@ def plot_validation(t_meas: np.ndarray, measured: np.ndarray, t_sim: np.ndarray,
         ax.set_title(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+#: What :func:`render` can draw.
+FIGURES = {"sweep": plot_sweep, "comparison": plot_comparison}
+
+
+def render(kind: str, args: tuple[Any, ...], kwargs: dict[str, Any]) -> tuple[str, float]:
+    """Draw one figure, ``FIGURES[kind](*args, **kwargs)``: its path and CPU time [s].
+
+    Picklable in and out: the paper report sends these jobs to a pool of processes.
+    """
+    started = time.process_time()
+    path = FIGURES[kind](*args, **kwargs)
+    return str(path), time.process_time() - started

@@ -152,9 +152,21 @@ def render_markdown(run: P.PaperRun, figures: dict[str, str], timing: dict[str, 
         f"- Simulated time: {run.stats['simulated_s']:g} s",
         f"- Wall time: simulation {timing['simulation_s']:.2f} s, figures "
         f"{timing['figures_s']:.2f} s, total {timing['total_s']:.2f} s "
-        f"({timing['workers']} worker threads)", "",
+        f"({timing['workers']} worker threads{_drawing_text(timing)})", "",
     ]
     return "\n".join(lines)
+
+
+def _drawing_text(timing: dict[str, Any]) -> str:
+    """How the figures were drawn and how many distinct simulations ran (for the Run line)."""
+    text = ""
+    if timing.get("figure_processes"):
+        text += (f"; the figures drawn by {timing['figure_processes']} processes beside the "
+                 f"simulation, {timing['drawing_s']:.2f} s of drawing in all, the figure time "
+                 "being what remained after the simulation")
+    if "runs" in timing:
+        text += f"; {timing['runs']} distinct runs, equal cases run once"
+    return text
 
 
 def _section_v(run: P.PaperRun, figures: dict[str, str]) -> list[str]:
@@ -300,34 +312,118 @@ def _sea_caveat(sea: dict[str, Any]) -> str:
             "a claim about irregular seas needs many seeds and records of many peak periods.")
 
 
-def write_figures(run: P.PaperRun, out_dir: Path) -> dict[str, str]:
-    """One figure per study and per Section V comparison; returns the file names."""
-    from cditm.studies import plotting as ps
-
-    names: dict[str, str] = {}
-    for r in run.studies:
+def figure_jobs(studies: list[P.StudyResult], regular: dict[float, P.Comparison],
+                sea: dict[str, Any], out_dir: Path) -> dict[str, tuple[str, str, tuple, dict]]:
+    """Every figure of the report: key -> (file name, kind, args, kwargs) for
+    :func:`cditm.studies.plotting.render`; one per study and per Section V comparison."""
+    jobs: dict[str, tuple[str, str, tuple, dict]] = {}
+    for r in studies:
         s = r.study
         name = f"{s.key}_{s.param}.png"
-        ps.plot_sweep(r.x, [("damping law", r.metrics)], out_dir / name,
-                      f"{s.param} [{_unit(s.param)}]", s.swings,
-                      f"{s.figure} (paper): {s.title}; verdict: {r.verdict}", inertial=True)
-        names[s.key] = name
+        jobs[s.key] = (name, "sweep", (
+            r.x, [("damping law", r.metrics)], out_dir / name, f"{s.param} [{_unit(s.param)}]",
+            s.swings, f"{s.figure} (paper): {s.title}; verdict: {r.verdict}"),
+            {"inertial": True})
     band = P.SECTION_V["tension"]["band"]
-    for roll, comp in run.regular.items():
+    for roll, comp in regular.items():
         name = f"with_vs_without_roll{roll:g}.png"
-        ps.plot_comparison(comp.t, {"without CDITM": comp.series["none"],
-                                    "with CDITM": comp.series["damping"]}, out_dir / name,
-                           comp.window, f"With vs without CDITM, roll {roll:g} deg "
-                           "(paper Figs. 19-22)", band)
-        names[f"regular_{roll:g}"] = name
-    if run.sea.get("available"):
-        for s, comp in run.sea["comparisons"].items():
+        jobs[f"regular_{roll:g}"] = (name, "comparison", (
+            comp.t, _with_without(comp), out_dir / name, comp.window,
+            f"With vs without CDITM, roll {roll:g} deg (paper Figs. 19-22)", band), {})
+    if sea.get("available"):
+        for s, comp in sea["comparisons"].items():
             name = f"with_vs_without_sea{s}.png"
-            ps.plot_comparison(comp.t, {"without CDITM": comp.series["none"],
-                                        "with CDITM": comp.series["damping"]}, out_dir / name,
-                               comp.window, f"With vs without CDITM, sea state {s}")
-            names[f"sea_{s}"] = name
-    return names
+            jobs[f"sea_{s}"] = (name, "comparison", (
+                comp.t, _with_without(comp), out_dir / name, comp.window,
+                f"With vs without CDITM, sea state {s}"), {})
+    return jobs
+
+
+def _with_without(comp: P.Comparison) -> dict[str, dict[str, Any]]:
+    return {"without CDITM": comp.series["none"], "with CDITM": comp.series["damping"]}
+
+
+def write_figures(run: P.PaperRun, out_dir: Path) -> dict[str, str]:
+    """One figure per study and per Section V comparison; returns the file names."""
+    pool = FigurePool(1)
+    pool.submit(figure_jobs(run.studies, run.regular, run.sea, out_dir))
+    return pool.finish()
+
+
+def _figure_worker() -> None:
+    """Set up a figure process: Ctrl-C is the parent's to handle; matplotlib loaded now."""
+    import signal
+
+    from cditm.plotting import _pyplot
+    from cditm.studies.plotting import reusing_figures
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _pyplot()
+    reusing_figures(True)
+
+
+def _pool_context() -> Any:
+    """Fork while this process has one thread (cheapest: the children have cditm already);
+    otherwise a fork server, which is safe beside threads; spawn where neither exists."""
+    import multiprocessing as mp
+    import threading
+
+    methods = mp.get_all_start_methods()
+    if "fork" in methods and threading.active_count() == 1:
+        return mp.get_context("fork")
+    if "forkserver" in methods:
+        ctx = mp.get_context("forkserver")
+        ctx.set_forkserver_preload(["cditm.studies.plotting"])
+        return ctx
+    return mp.get_context("spawn")
+
+
+class FigurePool:
+    """Draws figures in worker processes while the caller goes on (the simulation).
+
+    Start it before any thread (it may fork); :meth:`submit` jobs of :func:`figure_jobs`;
+    :meth:`finish` waits for them. With fewer than 2 workers it draws in this process, in
+    :meth:`finish`.
+    """
+
+    def __init__(self, workers: int) -> None:
+        self.workers = workers
+        self.executor: Any = None
+        self.jobs: dict[str, tuple[str, Any]] = {}
+        self.drawing_s = 0.0
+        if workers >= 2:
+            from concurrent.futures import ProcessPoolExecutor
+
+            self.executor = ProcessPoolExecutor(workers, mp_context=_pool_context(),
+                                                initializer=_figure_worker)
+            self.executor.submit(int)  # start every worker now (before any thread)
+
+    def submit(self, jobs: dict[str, tuple[str, str, tuple, dict]]) -> None:
+        from cditm.studies.plotting import render
+
+        for key, (name, kind, args, kwargs) in jobs.items():
+            job = (self.executor.submit(render, kind, args, kwargs) if self.executor
+                   else (kind, args, kwargs))
+            self.jobs[key] = (name, job)
+
+    def finish(self) -> dict[str, str]:
+        """Wait for every figure (or draw them here); key -> file name."""
+        from cditm.studies.plotting import render, reusing_figures
+
+        if self.executor is None:
+            reusing_figures(True)
+        try:
+            for _, job in self.jobs.values():
+                _, cpu = job.result() if self.executor else render(*job)
+                self.drawing_s += cpu
+        finally:
+            if self.executor is None:
+                reusing_figures(False)
+        return {key: name for key, (name, _) in self.jobs.items()}
+
+    def close(self) -> None:
+        if self.executor is not None:
+            self.executor.shutdown(wait=True, cancel_futures=True)
 
 
 # ---------------------------------------------------------------------------------------
@@ -423,7 +519,11 @@ def markdown_to_html(md: str, folder: Path, title: str) -> str:
 def write_paper_report(out_dir: str | Path, workers: int | None = None,
                        progress: bool | None = None,
                        sea_factory: Any = None) -> tuple[P.PaperRun, dict[str, Any]]:
-    """Run the paper's studies and write figures, ``report.md`` and ``report.html``."""
+    """Run the paper's studies and write figures, ``report.md`` and ``report.html``.
+
+    The figures are drawn by ``workers`` processes (default: the cores) while the 76 % search
+    runs, as soon as the studies and comparisons they show are computed.
+    """
     import os
 
     from cditm.output import write_text
@@ -431,13 +531,21 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
     started = time.perf_counter()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    run = P.run_paper(workers=workers, progress=progress, sea_factory=sea_factory)
-    t_sim = time.perf_counter() - started
-    figures = write_figures(run, out_dir)
+    workers = workers or os.cpu_count() or 1
+    pool = FigurePool(workers)
+    try:
+        run = P.run_paper(workers=workers, progress=progress, sea_factory=sea_factory,
+                          on_first_part=lambda first: pool.submit(figure_jobs(
+                              first.studies, first.regular, first.sea, out_dir)))
+        t_sim = time.perf_counter() - started
+        figures = pool.finish()
+    finally:
+        pool.close()
     t_fig = time.perf_counter() - started - t_sim
     timing = {"simulation_s": t_sim, "figures_s": t_fig,
-              "total_s": time.perf_counter() - started,
-              "workers": workers or os.cpu_count() or 1}
+              "total_s": time.perf_counter() - started, "workers": workers,
+              "figure_processes": workers if workers >= 2 else 0,
+              "drawing_s": pool.drawing_s, "runs": run.stats.get("runs", run.stats["cases"])}
     md = render_markdown(run, figures, timing)
     write_text(out_dir / "report.md", md)
     write_text(out_dir / "report.html",
