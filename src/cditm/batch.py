@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import dataclasses
 import itertools
 import os
 import re
@@ -75,6 +76,7 @@ TAGLINE_PARAMS = tuple(p.name for p in SPECS.values() if p.section in ("tension"
 #: Parameters of the regular ship motion (TOML section ``[ship]``): read only to make the
 #: motion when a case gives none.
 SHIP_PARAMS = tuple(p.name for p in SPECS.values() if p.section == "ship")
+_CONFIG_FIELDS = tuple(f.name for f in dataclasses.fields(Config))
 _FIXED_METRICS = (*(f"{s}_{k}" for s in SWING for k in ("max", "min", "range", "rms")),
                   "hoist_tension_min", "hoist_tension_max")
 
@@ -217,13 +219,14 @@ class BatchResult:
             col = self._columns.get(name)
             if col is None:
                 col = self._columns[name] = np.full(len(self.cases), np.nan)
-            col[list(members)] = value
+            col[members if len(members) > 1 else members[0]] = value
             if name not in _FIXED_METRICS and (out.index, pos) < self._first.get(name, (
                     sys.maxsize, 0)):
                 self._first[name] = (out.index, pos)
+        message = sys.intern(out.message)  # equal messages: one string, not one per case
         for j in members:
             self.status[j] = out.status
-            self.message[j] = (out.message if out.error is None or j == out.index
+            self.message[j] = (message if out.error is None or j == out.index
                                else f"{_where(j, self.cases[j])}: {out.error}")
             if keep[j] and out.series is not None:
                 self._series[j] = (out.t, out.series, out.units or {})
@@ -366,21 +369,18 @@ def _coerce(cases: Iterable[Case | Config]) -> list[Case]:
     return out
 
 
-def _relevant_config(config: Config, law: str) -> Config:
-    """``config`` with the parameters a run under ``law`` does not read set to defaults.
+def _read_fields(law: str, config: Config) -> tuple[str, ...]:
+    """The configuration fields a run under ``law`` reads, besides the ship motion's.
 
-    The ship motion parameters make the regular motion when no excitation is given, and the
-    motion is part of the key (:func:`_work_key`); a law without taglines reads no tension
-    or winch parameter it does not declare.
+    The ship motion parameters only make the regular motion when no excitation is given, and
+    the motion is part of the key (:func:`_work_key`); a law without taglines reads no
+    tension or winch parameter it does not declare.
     """
-    unread = {name: SPECS[name].default for name in SHIP_PARAMS}
     tension_law = make_law(law, config)
+    unread = set(SHIP_PARAMS)
     if not tension_law.uses_taglines:
-        unread |= {name: SPECS[name].default for name in TAGLINE_PARAMS
-                   if name not in tension_law.parameters}
-    if all(getattr(config, name) == value for name, value in unread.items()):
-        return config
-    return config.replace(**unread)
+        unread |= set(TAGLINE_PARAMS) - set(tension_law.parameters)
+    return tuple(f for f in _CONFIG_FIELDS if f not in unread)
 
 
 def _work_key(case: Case, options: dict[str, Any]) -> Any:
@@ -396,35 +396,53 @@ def _work_key(case: Case, options: dict[str, Any]) -> Any:
     except TypeError:  # e.g. a motion holding arrays: the same object only
         motion = ("object", id(motion))
     try:
-        key = (law, _relevant_config(case.config, law), motion)
+        key = (law, tuple(getattr(case.config, f) for f in _read_fields(law, case.config)),
+               motion)
         hash(key)
     except (TypeError, CditmError):
         return None
     return key
 
 
-def _plan(items: list[Case], options: dict[str, Any]) -> dict[int, list[int]]:
-    """Representative case -> every case with the same inputs (itself first), in case order."""
-    groups: dict[Any, list[int]] = {}
-    plan: dict[int, list[int]] = {}
+@dataclass
+class _Plan:
+    """Which cases run: the representatives, in case order, and the cases each stands for.
+
+    Only hashes of the keys are kept (a key is recomputed to confirm a match), so the plan
+    takes a few bytes per case.
+    """
+
+    reps: list[int]
+    dups: dict[int, list[int]]  # representative -> every case it stands for, itself first
+
+    def members(self, rep: int) -> Sequence[int]:
+        return self.dups.get(rep) or (rep,)
+
+
+def _plan(items: list[Case], options: dict[str, Any]) -> _Plan:
+    """Group the cases with the same inputs (:func:`_work_key`); the first of each runs."""
+    buckets: dict[int, list[int]] = {}  # hash of a key -> representatives with that hash
+    plan = _Plan([], {})
     for i, case in enumerate(items):
         key = _work_key(case, options)
-        if key is None:
-            plan[i] = [i]
-            continue
-        members = groups.setdefault(key, [])
-        if not members:
-            plan[i] = members
-        members.append(i)
+        rep = None if key is None else next(
+            (r for r in buckets.get(hash(key), ()) if _work_key(items[r], options) == key),
+            None)
+        if rep is None:
+            plan.reps.append(i)
+            if key is not None:
+                buckets.setdefault(hash(key), []).append(i)
+        else:
+            plan.dups.setdefault(rep, [rep]).append(i)
     return plan
 
 
-def _tasks(plan: dict[int, list[int]], items: list[Case], keep: Sequence[bool],
+def _tasks(plan: _Plan, items: list[Case], keep: Sequence[bool],
            size: int) -> Iterator[list[tuple[int, Case, bool]]]:
     """The representatives in chunks of ``size``, each keeping series if any duplicate does."""
     chunk: list[tuple[int, Case, bool]] = []
-    for rep, members in plan.items():
-        chunk.append((rep, items[rep], any(keep[j] for j in members)))
+    for rep in plan.reps:
+        chunk.append((rep, items[rep], any(keep[j] for j in plan.members(rep))))
         if len(chunk) == size:
             yield chunk
             chunk = []
@@ -645,18 +663,19 @@ def run_batch(
     bar = _progress(len(items), progress)
 
     def deliver(out: _Outcome) -> None:
-        result.add(out, plan[out.index], keep)
+        members = plan.members(out.index)
+        result.add(out, members, keep)
         if bar is not None:
-            bar.update(len(plan[out.index]))
+            bar.update(len(members))
 
-    size = _chunk_size(backend, len(plan), workers)
+    size = _chunk_size(backend, len(plan.reps), workers)
     interrupted = _run(backend, workers, client, _tasks(plan, items, keep, size), options,
                        deliver)
     if bar is not None:
         bar.close()
     result.info = {"backend": backend, "workers": workers,
                    "wall_time_s": time.perf_counter() - started,
-                   "interrupted": int(interrupted), "runs": len(plan)}
+                   "interrupted": int(interrupted), "runs": len(plan.reps)}
     return result
 
 
