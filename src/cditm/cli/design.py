@@ -56,7 +56,7 @@ def register(sub: Any) -> None:
 
 def cmd_size(args: argparse.Namespace) -> int:
     from cditm.sea.settings import check_value
-    from cditm.sizing import SizingSpec, format_report, size
+    from cditm.studies.sizing import SizingSpec, format_report, size
 
     config = load_config(args)
     sea = sea_settings_from_args(args)

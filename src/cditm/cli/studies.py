@@ -285,12 +285,12 @@ def cmd_compare(args: argparse.Namespace) -> int:
         comp, rows = compare(config, _laws_list(args.laws or "none,constant,damping"),
                              excitation=excitation, t_end=run.t_end, window_start=window_start)
     if args.plot:
-        from cditm.plotting_studies import plot_comparison
+        from cditm.studies.plotting import plot_comparison
 
         plot_comparison(comp.t, comp.series, args.plot, comp.window,
                         f"cditm compare: {', '.join(comp.metrics)}")
     if args.plot_reduction:
-        from cditm.plotting_studies import plot_reduction
+        from cditm.studies.plotting import plot_reduction
 
         bars = [{k: math.nan if v is None else v for k, v in row.items()
                  if k not in ("status", "message")} for row in rows]
@@ -365,7 +365,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
                           f"{t_end:g} s: {exc}") from None
     out = validate(measured, result)
     if args.plot:
-        from cditm.plotting_studies import plot_validation
+        from cditm.studies.plotting import plot_validation
 
         lag = out["signals"]["psi_i"]["lag_s"]
         plot_validation(measured["t"], measured["psi_i"], result.t, result["psi_i"], args.plot,
