@@ -141,18 +141,45 @@ def test_an_interrupted_paper_run_leaves_the_old_report(capsys, old_report, monk
     assert snapshot(old_report) == before
 
 
+def fake_figures(monkeypatch, draw):
+    """A paper run of no cases whose figures ``draw(folder)`` makes, in the report's folder."""
+    from types import SimpleNamespace
+
+    from cditm.studies import paper, report
+
+    def run_paper(**kwargs):
+        kwargs["on_first_part"](SimpleNamespace(studies=[], regular={}, sea={}))
+        return SimpleNamespace(stats={"cases": 0})
+
+    class Pool:
+        drawing_s = 0.0
+
+        def __init__(self, workers):
+            self.folder = None
+
+        def submit(self, jobs):
+            self.folder = jobs["folder"]
+
+        def finish(self):
+            return draw(self.folder)
+
+        def close(self):
+            pass
+
+    monkeypatch.setattr(paper, "run_paper", run_paper)
+    monkeypatch.setattr(report, "figure_jobs", lambda studies, regular, sea, folder: {
+        "folder": folder})
+    monkeypatch.setattr(report, "FigurePool", Pool)
+
+
 @pytest.mark.parametrize("failure", [KeyboardInterrupt, OSError(28, "No space left on device")])
 def test_a_paper_report_failing_while_written_leaves_the_old_report(capsys, old_report,
                                                                     monkeypatch, failure):
-    from cditm.studies import paper, report
-
-    monkeypatch.setattr(paper, "run_paper", lambda **kwargs: object())
-
-    def half_written(run, folder):
+    def half_written(folder):
         (folder / "fig4_theta1y_amp.png").write_bytes(b"new figure")
         raise failure
 
-    monkeypatch.setattr(report, "write_figures", half_written)
+    fake_figures(monkeypatch, half_written)
     before = snapshot(old_report)
     rc, _, err = run(capsys, "paper", "--out", str(old_report))
     assert rc == (130 if failure is KeyboardInterrupt else 2)
@@ -161,15 +188,13 @@ def test_a_paper_report_failing_while_written_leaves_the_old_report(capsys, old_
 
 
 def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypatch):
-    from cditm.studies import paper, report
+    from cditm.studies import report
 
-    monkeypatch.setattr(paper, "run_paper", lambda **kwargs: object())
-
-    def figures(run, folder):
+    def figures(folder):
         (folder / "fig4_theta1y_amp.png").write_bytes(b"\x89PNG new figure")
         return {"fig4": "fig4_theta1y_amp.png"}
 
-    monkeypatch.setattr(report, "write_figures", figures)
+    fake_figures(monkeypatch, figures)
     monkeypatch.setattr(report, "render_markdown",
                         lambda run, figs, timing: "# new\n\n![fig](fig4_theta1y_amp.png)\n")
     from cditm.studies import linear_study  # its section: left out of this test
