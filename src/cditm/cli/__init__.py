@@ -1,11 +1,12 @@
 """Command line: ``cditm params | statics | simulate | seastates | size | sweep | paper |
-compare | validate``. Only wires the library together.
+compare | validate | optimize | calibrate``. Only wires the library together.
 
 Every error the program raises on purpose is printed as one line, ``cditm: error: ...``, with
 exit code 2; a simulation that stops early exits with 3 after writing what it computed. Each
 module of this package adds its sub-commands (``register``) and maps them to functions
 (``COMMANDS``): :mod:`~cditm.cli.run` (one configuration), :mod:`~cditm.cli.design` (sizing),
-:mod:`~cditm.cli.studies` (sweeps, the paper, comparisons, validation).
+:mod:`~cditm.cli.studies` (sweeps, the paper, comparisons, validation),
+:mod:`~cditm.cli.design_commands` (optimisation, calibration).
 """
 
 from __future__ import annotations
@@ -16,11 +17,11 @@ import sys
 from collections.abc import Sequence
 
 from cditm import __version__
-from cditm.cli import design, run, studies
+from cditm.cli import design, design_commands, run, studies
 from cditm.cli.common import EXIT_ERROR, EXIT_STOPPED, Parser
 from cditm.errors import CditmError
 
-MODULES = (run, design, studies)
+MODULES = (run, design, studies, design_commands)
 COMMANDS = {name: fn for m in MODULES for name, fn in m.COMMANDS.items()}
 
 __all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_STOPPED", "build_parser", "main"]

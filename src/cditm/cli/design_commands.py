@@ -1,0 +1,116 @@
+"""``cditm optimize`` and ``cditm calibrate``: design by search, models fitted to a record."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from cditm.cli.common import EXIT_STOPPED, print_json
+
+
+def register(sub: Any) -> None:
+    """Add this module's sub-commands to the ``cditm`` parser."""
+    p = sub.add_parser("optimize", help="search design variables for objectives under "
+                                        "constraints (differential evolution, NSGA-II)")
+    p.add_argument("spec", metavar="SPEC.toml", help="the optimisation spec (cditm.design.spec)")
+    p.add_argument("--out-dir", default="optimize", metavar="DIR",
+                   help="folder of best.toml, pareto/, pareto.png, result.json and the saved "
+                        "state (default ./optimize)")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the search saved in --out-dir from its last finished "
+                        "generation")
+    p.add_argument("--workers", type=int, metavar="N", help="parallel workers (default: cores)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="progress bar (default: when stderr is a terminal)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+
+    p = sub.add_parser("calibrate", help="fit model parameters to a measured record (least "
+                                         "squares, confidence intervals)")
+    from cditm.cli.common import add_config_options
+
+    add_config_options(p)
+    p.add_argument("--measured", required=True, metavar="FILE.csv",
+                   help="record in the 'validate' format: t [s], psi_i [deg]; optional psi_o, "
+                        "T1, T2, T3")
+    p.add_argument("--fit", required=True, metavar="NAME[,NAME...]",
+                   help="parameters to fit: any configuration parameter (c_damp, k_tagline, "
+                        "winch_speed_bw, ...) and 'lag' [s], the record's time lag")
+    p.add_argument("--signals", default=None, metavar="A,B",
+                   help="signals fitted (default: every one in the record: psi_i, psi_o, "
+                        "T1, T2, T3)")
+    from cditm.laws import law_names
+
+    p.add_argument("--law", choices=law_names(), help="tension law (default: the config's "
+                                                      "[run] law, else damping)")
+    p.add_argument("--window-start", type=float, metavar="S",
+                   help="start of the fitted window [s] (default: one period)")
+    p.add_argument("--out", metavar="FILE.toml",
+                   help="write the calibrated configuration (with its [run] section)")
+
+
+def cmd_optimize(args: argparse.Namespace) -> int:
+    from cditm.design.optimize import optimize, write_outputs
+    from cditm.design.spec import load_spec
+    from cditm.errors import ConfigError
+    from cditm.studies.sweep import prepare_out_dir
+
+    spec = load_spec(args.spec)
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError(f"--workers {args.workers} must be >= 1")
+    out_dir = Path(args.out_dir)
+    if args.resume and not (out_dir / "state.npz").exists():
+        print(f"cditm: warning: --resume: no saved state in {out_dir}; starting afresh",
+              file=sys.stderr)
+    prepare_out_dir(str(out_dir), "--out-dir")
+    interrupted = False
+    try:
+        outcome = optimize(spec, out_dir, resume=args.resume, workers=args.workers,
+                           progress=args.progress)
+    except KeyboardInterrupt:
+        print(f"cditm: interrupted; the finished generations are saved in {out_dir}; "
+              f"continue with --resume", file=sys.stderr)
+        return 130
+    result = write_outputs(outcome, out_dir)
+    if args.json:
+        print_json({k: v for k, v in result.items() if k not in ("best_detail", "pareto")})
+    else:
+        print(format_result(result))
+    if not result["feasible"]:
+        print(f"cditm: {result['message']}", file=sys.stderr)
+        return EXIT_STOPPED
+    return 1 if interrupted else 0
+
+
+def format_result(r: dict[str, Any]) -> str:
+    """Text summary of an optimisation result."""
+    lines = [f"cditm optimize: {r['spec']}, {r['method']} (seed {r['seed']}), law {r['law']}, "
+             f"{r['evaluations']} evaluations in {r['generations']} generations, "
+             f"{r['simulations']} runs, {r['wall_time_s']:.1f} s"
+             + (f" ({r['replayed_generations']} generations from the saved state)"
+                if r["replayed_generations"] else "")]
+    lines.append("scenarios: " + "; ".join(r["scenarios"]))
+    lines.append("constraints: " + ("; ".join(r["constraints"]) or "none"))
+    if r["best"] is None:
+        lines.append(r["message"])
+    else:
+        lines.append("best: " + ", ".join(f"{k} = {v:.6g}" for k, v in r["best"].items()))
+        lines.append("objectives: " + ", ".join(f"{k} = {v:.6g}"
+                                                for k, v in r["objectives"].items()))
+        worst = r["best_detail"]["worst"]
+        lines.append("worst scenario: " + ", ".join(f"{k} {v:.4g}" for k, v in worst.items()))
+        lines.append(f"constraints met: {r['constraints_ok']}")
+    if r.get("pareto"):
+        lines.append(f"Pareto front: {len(r['pareto'])} designs")
+    lines.append("wrote " + ", ".join(r["files"]))
+    return "\n".join(lines)
+
+
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    from cditm.design.calibrate import calibrate_command
+
+    return calibrate_command(args)
+
+
+COMMANDS = {"optimize": cmd_optimize, "calibrate": cmd_calibrate}

@@ -1,0 +1,370 @@
+"""``cditm optimize``: search a spec's decision variables, resumable after a kill.
+
+Single objective: :func:`scipy.optimize.differential_evolution` (``best1bin``, Latin-hypercube
+start, seeded ``numpy.random.Generator``, ``updating="deferred"`` and ``vectorized=True`` so
+that every generation is one call, and that call one :func:`cditm.batch.simulate_many` batch;
+no gradient polish: the metrics are not smooth). Constraints enter by Deb's feasibility rule
+written as one energy: a feasible design scores its objective, an infeasible one
+``PENALTY + its total violation``, so that a feasible design always wins, and among
+infeasible ones the smaller violation (K. Deb, "An efficient constraint handling method for
+genetic algorithms", Comput. Methods Appl. Mech. Eng. 186, 2000). Several objectives: the
+NSGA-II Pareto front of :mod:`cditm.design.pareto`.
+
+Resume. After each finished generation the archive of every generation evaluated so far is
+written atomically (``DIR/state.npz``, with the spec's fingerprint). The runs are
+deterministic and the optimiser is seeded, so ``--resume`` re-runs the optimiser from its seed
+and answers every generation in the archive from it, without simulating, until it reaches the
+first generation not in it: the resumed search is the uninterrupted one, generation for
+generation, and loses at most the generation that was running when the process was killed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cditm.design.evaluate import Batch, Evaluator
+from cditm.design.spec import OptimizeSpec
+from cditm.errors import ConfigError
+
+PENALTY = 1e12
+STATE_FILE = "state.npz"
+STATE_VERSION = 1
+
+
+class StateMismatchError(ConfigError):
+    """A saved state that does not belong to the spec being resumed."""
+
+
+@dataclass
+class Archive:
+    """Every generation evaluated so far (module docstring), in order."""
+
+    fingerprint: str
+    batches: list[Batch] = field(default_factory=list)
+
+    @property
+    def evaluations(self) -> int:
+        return int(sum(b.x.shape[0] for b in self.batches))
+
+    def save(self, path: Path) -> None:
+        """Write the archive to ``path`` atomically (npz)."""
+        from cditm.output import atomic_path
+
+        arrays: dict[str, Any] = {"version": np.array(STATE_VERSION),
+                                  "fingerprint": np.array(self.fingerprint),
+                                  "n": np.array(len(self.batches))}
+        for g, b in enumerate(self.batches):
+            for name in ("x", "objectives", "violation", "metrics", "status"):
+                arrays[f"{name}_{g}"] = getattr(b, name)
+        with atomic_path(path) as tmp:
+            with open(tmp, "wb") as fh:
+                np.savez(fh, **arrays)
+
+    @classmethod
+    def load(cls, path: Path, fingerprint: str) -> Archive:
+        """The archive in ``path``; one-line error if it is unreadable or of another spec."""
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                if int(z["version"]) != STATE_VERSION:
+                    raise StateMismatchError(f"{path}: saved state of another format version")
+                saved = str(z["fingerprint"])
+                if saved != fingerprint:
+                    raise StateMismatchError(
+                        f"{path}: the saved state belongs to another spec (fingerprint "
+                        f"{saved}, this spec {fingerprint}); run without --resume to start "
+                        f"over")
+                batches = [Batch(*(z[f"{name}_{g}"] for name in
+                                   ("x", "objectives", "violation", "metrics", "status")))
+                           for g in range(int(z["n"]))]
+        except (OSError, ValueError, KeyError) as exc:
+            raise ConfigError(f"{path}: cannot read the saved state ({exc})") from None
+        return cls(fingerprint, batches)
+
+
+class Replay:
+    """The evaluator the optimiser calls: archived generations first, then new ones.
+
+    Each new generation is evaluated, appended and saved before the optimiser sees it.
+    """
+
+    def __init__(self, evaluator: Evaluator, archive: Archive, state_path: Path | None,
+                 bar: Any = None) -> None:
+        self.evaluator = evaluator
+        self.archive = archive
+        self.state_path = state_path
+        self.calls = 0
+        self.replayed = 0
+        self.bar = bar
+
+    def __call__(self, x: np.ndarray) -> Batch:
+        g = self.calls
+        self.calls += 1
+        if g < len(self.archive.batches):
+            saved = self.archive.batches[g]
+            if saved.x.shape != x.shape or not np.array_equal(saved.x, x):
+                raise StateMismatchError(
+                    f"saved generation {g} holds other designs than the seeded search makes "
+                    f"(a changed package or spec?); run without --resume to start over")
+            self.replayed += 1
+            batch = saved
+        else:
+            batch = self.evaluator.evaluate(x)
+            self.archive.batches.append(batch)
+            if self.state_path is not None:
+                self.archive.save(self.state_path)
+        if self.bar is not None:
+            self.bar.update(1)
+            best = best_index(self.archive, self.evaluator)
+            if best is not None:
+                b, i = best
+                obj = self.archive.batches[b].objectives[i]
+                self.bar.set_postfix_str(", ".join(f"{o.metric} {v:.4g}" for o, v in
+                                                   zip(self.evaluator.spec.objectives, obj,
+                                                       strict=True)))
+        return batch
+
+
+def energies(evaluator: Evaluator, batch: Batch) -> np.ndarray:
+    """Deb's feasibility rule as one number per design (module docstring)."""
+    f = evaluator.minimised(batch)[:, 0]
+    return np.where(batch.feasible & np.isfinite(f), f, PENALTY + batch.violation)
+
+
+def best_index(archive: Archive, evaluator: Evaluator) -> tuple[int, int] | None:
+    """(generation, row) of the best feasible design of a single-objective archive."""
+    best, where = math.inf, None
+    for g, b in enumerate(archive.batches):
+        e = energies(evaluator, b)
+        e = np.where(b.feasible, e, math.inf)
+        i = int(np.argmin(e))
+        if e[i] < best:
+            best, where = float(e[i]), (g, i)
+    return where
+
+
+def _progress(total: int, enabled: bool | None) -> Any:
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="gen", file=sys.stderr, dynamic_ncols=True,
+                desc="cditm optimize")
+
+
+def run_differential_evolution(spec: OptimizeSpec, replay: Replay) -> Any:
+    """Run SciPy's differential evolution on the spec through ``replay``."""
+    from scipy.optimize import differential_evolution
+
+    a = spec.algorithm
+    evaluator = replay.evaluator
+
+    def func(xt: np.ndarray) -> np.ndarray:  # vectorized: x has shape (d, S)
+        return energies(evaluator, replay(np.ascontiguousarray(np.asarray(xt).T)))
+
+    return differential_evolution(
+        func, spec.bounds, strategy="best1bin", maxiter=a.generations, popsize=a.popsize,
+        tol=a.tol, atol=0.0, mutation=a.mutation, recombination=a.recombination,
+        rng=np.random.default_rng(a.seed), polish=False, init="latinhypercube",
+        updating="deferred", vectorized=True)
+
+
+def generations_total(spec: OptimizeSpec) -> int:
+    """Batches the search makes at most: the initial population and each generation."""
+    return spec.algorithm.generations + 1
+
+
+@dataclass
+class Outcome:
+    """What a search found (JSON view: :meth:`as_dict`)."""
+
+    spec: OptimizeSpec
+    evaluator: Evaluator
+    archive: Archive
+    wall_time_s: float
+    replayed: int
+    pareto: list[tuple[int, int]] = field(default_factory=list)
+
+    @property
+    def best(self) -> tuple[int, int] | None:
+        if len(self.spec.objectives) == 1:
+            return best_index(self.archive, self.evaluator)
+        return self.pareto[0] if self.pareto else None
+
+    def design_dict(self, where: tuple[int, int]) -> dict[str, Any]:
+        """Variables, objectives and per-scenario metrics of one archived design."""
+        g, i = where
+        b = self.archive.batches[g]
+        spec = self.spec
+        per = {sc.label: {m: float(b.metrics[i, j, q])
+                          for q, m in enumerate(self.evaluator.metrics)}
+               for j, sc in enumerate(spec.scenarios)}
+        worst: dict[str, float] = {}
+        from cditm.design.objectives import aggregate, default_sense
+
+        for q, m in enumerate(self.evaluator.metrics):
+            worst[m] = aggregate(b.metrics[i, :, q], self.evaluator.weights,
+                                 default_sense(m), "worst")
+        return {
+            "variables": {n: float(v) for n, v in zip(spec.names, b.x[i], strict=True)},
+            "objectives": {o.metric: float(v) for o, v in zip(spec.objectives, b.objectives[i],
+                                                            strict=True)},
+            "worst": worst, "scenarios": per, "generation": g,
+            "constraints_ok": bool(b.feasible[i]), "violation": float(b.violation[i]),
+        }
+
+    def as_dict(self) -> dict[str, Any]:
+        spec = self.spec
+        best = self.best
+        out: dict[str, Any] = {
+            "spec": spec.source, "fingerprint": spec.fingerprint(),
+            "method": spec.algorithm.method, "seed": spec.algorithm.seed, "law": spec.law,
+            "evaluations": self.archive.evaluations,
+            "generations": len(self.archive.batches),
+            "simulations": self.evaluator.runs, "replayed_generations": self.replayed,
+            "wall_time_s": self.wall_time_s,
+            "scenarios": [s.label for s in spec.scenarios],
+            "constraints": [c.describe() for c in spec.constraints],
+            "feasible": best is not None,
+        }
+        if best is not None:
+            d = self.design_dict(best)
+            out |= {"best": d["variables"], "objectives": d["objectives"],
+                    "peak_reduction": d["worst"].get("peak_reduction"),
+                    "max_tension": d["worst"].get("max_tension"),
+                    "constraints_ok": d["constraints_ok"], "best_detail": d}
+        else:
+            out |= {"best": None, "objectives": None, "peak_reduction": None,
+                    "constraints_ok": False,
+                    "message": "no feasible design found: " + self.closest_text()}
+        if self.pareto:
+            out["pareto"] = [self.design_dict(p) for p in self.pareto]
+        return out
+
+    def closest_text(self) -> str:
+        """The least-violating design, for the no-feasible-design message."""
+        best, where = math.inf, None
+        for g, b in enumerate(self.archive.batches):
+            i = int(np.argmin(b.violation))
+            if b.violation[i] < best:
+                best, where = float(b.violation[i]), (g, i)
+        if where is None:
+            return "nothing was evaluated"
+        d = self.design_dict(where)
+        worst = ", ".join(f"{k} {v:.4g}" for k, v in d["worst"].items())
+        vars_ = ", ".join(f"{k}={v:.4g}" for k, v in d["variables"].items())
+        return (f"the closest ({vars_}) has {worst} against "
+                + "; ".join(c.describe() for c in self.spec.constraints))
+
+
+def optimize(spec: OptimizeSpec, out_dir: str | Path | None = None, *, resume: bool = False,
+             workers: int | None = None, progress: bool | None = None,
+             backend: str = "threads") -> Outcome:
+    """Run the search of ``spec``; with ``out_dir`` the state is saved there each generation.
+
+    ``resume`` continues from ``out_dir``'s saved state (module docstring); without a saved
+    state it starts afresh.
+    """
+    started = time.perf_counter()
+    evaluator = Evaluator(spec, workers=workers, backend=backend)
+    state_path = None
+    if out_dir is not None:
+        Path(out_dir).mkdir(parents=True, exist_ok=True)
+        state_path = Path(out_dir) / STATE_FILE
+    archive = Archive(spec.fingerprint())
+    if resume and state_path is not None and state_path.exists():
+        archive = Archive.load(state_path, archive.fingerprint)
+    bar = _progress(generations_total(spec), progress)
+    replay = Replay(evaluator, archive, state_path, bar)
+    try:
+        if spec.algorithm.method == "differential_evolution":
+            run_differential_evolution(spec, replay)
+            front: list[tuple[int, int]] = []
+        else:
+            from cditm.design.pareto import run_nsga2
+
+            front = run_nsga2(spec, replay)
+    finally:
+        if bar is not None:
+            bar.close()
+    return Outcome(spec, evaluator, archive, time.perf_counter() - started, replay.replayed,
+                   front)
+
+
+def run_settings(spec: OptimizeSpec) -> dict[str, Any]:
+    """The ``[run]`` section of the written designs."""
+    return {"law": spec.law, "t_end": spec.t_end, "sample_dt": spec.sample_dt, "dt": spec.dt,
+            "window_start": spec.window_start}
+
+
+def _design_comments(outcome: Outcome, d: dict[str, Any], title: str) -> list[str]:
+    spec = outcome.spec
+    lines = [title, f"spec {spec.source or '(in memory)'}, fingerprint {spec.fingerprint()}, "
+             f"{spec.algorithm.method} seed {spec.algorithm.seed}, "
+             f"{outcome.archive.evaluations} evaluations",
+             "variables: " + ", ".join(f"{k} = {v:.6g}" for k, v in d["variables"].items()),
+             "objectives: " + ", ".join(f"{k} {v:.6g}" for k, v in d["objectives"].items()),
+             "constraints: " + ("; ".join(c.describe() for c in spec.constraints) or "none")
+             + (" (all met)" if d["constraints_ok"] else " (NOT all met)"),
+             "per scenario (re-simulate with):"]
+    for sc in spec.scenarios:
+        m = d["scenarios"][sc.label]
+        sets = " ".join(f"--set {k}={v:g}" for k, v in sc.config_changes().items())
+        if sc.irregular:
+            sets = (f"--sea-state {sc.sea_state} --seed {sc.seed}" if sc.sea_state is not None
+                    else f"--hs {sc.hs:g} --tp {sc.tp:g} --seed {sc.seed}")
+            if sc.froude_scale != 1.0:
+                sets += f" --froude-scale {sc.froude_scale:g}"
+            if sc.heading is not None:
+                sets += f" --heading {sc.heading:g}"
+        lines.append(f"  {sc.label}: cditm simulate --config THIS.toml {sets} "
+                     f"(and with --law none for the reduction)")
+        lines.append("    " + ", ".join(f"{k} {v:.6g}" for k, v in m.items()))
+    return lines
+
+
+def write_outputs(outcome: Outcome, out_dir: str | Path) -> dict[str, Any]:
+    """Write ``best.toml``, the Pareto points, ``result.json`` and the figure to ``out_dir``."""
+    from cditm.design.tomlio import write_config_toml
+    from cditm.output import write_text
+
+    out_dir = Path(out_dir)
+    spec = outcome.spec
+    files: list[str] = []
+    result = outcome.as_dict()
+    best = outcome.best
+    if best is not None:
+        d = outcome.design_dict(best)
+        cfg = spec.design(outcome.archive.batches[best[0]].x[best[1]])
+        path = write_config_toml(out_dir / "best.toml", cfg, run_settings(spec),
+                                 _design_comments(outcome, d, "cditm optimize: best design"))
+        files.append(str(path))
+    if outcome.pareto:
+        folder = out_dir / "pareto"
+        folder.mkdir(exist_ok=True)
+        for k, where in enumerate(outcome.pareto):
+            d = outcome.design_dict(where)
+            cfg = spec.design(outcome.archive.batches[where[0]].x[where[1]])
+            path = write_config_toml(folder / f"point_{k:03d}.toml", cfg, run_settings(spec),
+                                     _design_comments(outcome, d,
+                                                      f"cditm optimize: Pareto point {k}"))
+            files.append(str(path))
+    from cditm.plotting_design import plot_search
+
+    files.append(str(plot_search(outcome, out_dir / "pareto.png")))
+    result["files"] = files
+    from cditm.results import json_ready
+
+    write_text(out_dir / "result.json", json.dumps(json_ready(result), indent=2,
+                                                   allow_nan=False) + "\n")
+    files.append(str(out_dir / "result.json"))
+    return result
