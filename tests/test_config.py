@@ -25,14 +25,15 @@ TABLE1 = {
 DERIVED = ("F2s", "F3s", "delta2", "delta3")
 POSITIVE = ("L_PD", "L_O2D", "L_O2E", "L_EF", "L_HM", "L_MN", "m_P", "g", "F1s", "period",
             "winch_r", "winch_J", "k_tagline", "winch_speed_bw", "winch_tension_bw",
-            "winch_v_max", "winch_tau_max")
+            "winch_v_max", "winch_tau_max", "winch_valve_time")
 
 # Documented allowed ranges: name -> (lo, hi, lo_open, hi_open).
 INF = math.inf
 RANGES = {name: (0.0, INF, True, True) for name in (*POSITIVE, "F2s", "F3s")}
 RANGES |= {name: (-INF, INF, True, True) for name in ("Lx", "Ly", "Lz", "dpsi_i0", "dpsi_o0")}
 RANGES |= {name: (0.0, INF, False, True) for name in ("L_O2H", "delta1", "delta2", "delta3",
-                                                       "c_damp", "winch_c")}
+                                                       "c_damp", "winch_c", "winch_valve_margin",
+                                                       "winch_valve_hyst")}
 RANGES |= {
     "beta1": (0.0, 180.0, False, True), "beta2": (-90.0, 90.0, False, False),
     "theta2y": (0.0, 90.0, False, True), "theta2z": (-180.0, 180.0, False, False),
@@ -45,7 +46,8 @@ SECTION_OF = {
     "m_P": "payload", "g": "payload",
     **{n: "tension" for n in ("F1s", "F2s", "F3s", "delta1", "delta2", "delta3", "c_damp")},
     **{n: "winch" for n in ("winch_r", "winch_J", "winch_c", "k_tagline", "winch_speed_bw",
-                            "winch_tension_bw", "winch_v_max", "winch_tau_max")},
+                            "winch_tension_bw", "winch_v_max", "winch_tau_max",
+                            "winch_valve_time", "winch_valve_margin", "winch_valve_hyst")},
     **{n: "ship" for n in ("theta1x_amp", "theta1y_amp", "period")},
     **{n: "initial" for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")},
 }

@@ -169,8 +169,8 @@ def test_deadband_tension_of_tagline_II_stays_in_band_up_to_the_derived_overshoo
                  / (c.winch_speed_bw * c.winch_tension_bw))
         over = max(np.max(r["T2"][m]) - hi, lo - np.min(r["T2"][m]))
         print(f"tagline II overshoot, {name}: {over:.3f} N, derived bound {bound:.3f} N")
-        assert 0.0 < over <= bound
-    assert report["worst_excursion_N"] == pytest.approx(over, abs=1e-9)
+        assert over <= bound  # the valve's set points inside the band keep it far below
+    assert report["worst_excursion_N"] == pytest.approx(max(over, 0.0), abs=1e-9)
     assert np.min(r["T2"]) > 0.0  # never slack
 
 
@@ -216,7 +216,7 @@ def test_ideal_laws_have_no_winch_outputs():
 
 
 def test_deadband_default_step_converges_at_first_order_and_stays_close():
-    """The valve's switch at the band edge makes RK4 first order; the default step (2 ms) is
+    """The valve's spool switches its rate, not the speed command; the default step is
     within 0.25 deg of a converged run, and halving the step shrinks the error."""
     c = Config(theta1x_amp=6.0, theta1y_amp=0.0)
     ref = cditm.simulate(c, law="winch-deadband", t_end=12.0, dt=1e-4)
@@ -226,8 +226,9 @@ def test_deadband_default_step_converges_at_first_order_and_stays_close():
         return max(float(np.max(np.abs(r[n] - ref[n]))) for n in ("psi_i", "psi_o"))
 
     default = cditm.simulate(c, law="winch-deadband", t_end=12.0)
-    assert default.solver["dt"] == pytest.approx(0.002)
-    e_default, e_half, e_quarter = err(0.002), err(0.001), err(0.0005)
+    dt = default.solver["dt"]
+    assert dt == pytest.approx(0.01 / 3)
+    e_default, e_half, e_quarter = err(dt), err(dt / 2), err(dt / 4)
     assert e_default < 0.25
     assert e_default > e_half > e_quarter
 

@@ -145,6 +145,14 @@ PARAMS: tuple[ParamSpec, ...] = (
          "valve line-speed limit r |q'| (assumed: 10 rad/s at r = 0.05 m)"),
     _pos("winch_tau_max", 5.0, "N m", "winch",
          "winch torque limit (assumed: 100 N line pull at r = 0.05 m, 2x the 51 N band top)"),
+    # the dead-band valve's switching (law winch-deadband; docs/model.md section 5)
+    _pos("winch_valve_time", 0.01, "s", "winch",
+         "dead-band valve opening/closing time constant (assumed: a small proportional valve)"),
+    ParamSpec("winch_valve_margin", 1.5, "N", "winch",
+              "dead-band valve set point inside the band edge (pressure switch set point)",
+              lo=0.0),
+    ParamSpec("winch_valve_hyst", 0.3, "N", "winch",
+              "dead-band valve switch hysteresis (assumed: a pressure switch's few %)", lo=0.0),
     # regular ship motion (Table 1: theta1y = 6 sin(pi t / 3))
     ParamSpec("theta1x_amp", 0.0, "deg", "ship", "ship pitch amplitude (about x1)",
               lo=-45.0, hi=45.0),
@@ -216,6 +224,9 @@ class Config:
     winch_tension_bw: float = 15.0
     winch_v_max: float = 0.5
     winch_tau_max: float = 5.0
+    winch_valve_time: float = 0.01
+    winch_valve_margin: float = 1.5
+    winch_valve_hyst: float = 0.3
     theta1x_amp: float = 0.0
     theta1y_amp: float = 6.0
     period: float = 6.0

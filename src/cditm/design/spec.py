@@ -200,7 +200,7 @@ class Constraint:
             parts.append(f">= {self.min:g}")
         if self.max is not None:
             parts.append(f"<= {self.max:g}")
-        return f"{self.metric} {' and '.join(parts)}"
+        return f"{self.metric} {' and '.join(parts)}".rstrip()
 
 
 @dataclass(frozen=True)

@@ -19,13 +19,26 @@ command with a first-order lag ``1/w_b`` until the torque saturates. The line-sp
 removes the tension error ``e`` at the tension-loop bandwidth ``w_T`` (``winch_tension_bw``).
 
 ``winch-deadband`` (also ``winch``)
-    The rig's control: the valve is closed while the tension is inside the eq. 24 band
-    ``[F_s - delta, F_s + delta]``; outside, ``e`` is the excursion beyond the band edge.
+    The rig's control: a valve that stays closed (the winch holds) while the tension is inside
+    the eq. 24 band ``[F_s - delta, F_s + delta]`` and opens one way at its edges. Two pressure
+    switches have set points ``winch_valve_margin`` inside the band edges, ``hi = F_s + delta -
+    margin`` and ``lo = F_s - delta + margin``. Above ``hi`` the pay-out side opens and the
+    winch lets line out only, tracking ``hi`` (``e = |F| - hi``, command clipped to paying
+    out); below ``lo`` the haul-in side likewise. The spool ``u`` (state, -1 haul in, 0
+    closed, +1 pay out) follows the switches' demand with the time constant
+    ``winch_valve_time`` and scales the speed command; an open side stays open while it still
+    has line to move (its tracking command has not reversed: the payload has not turned
+    back) or the tension is within ``winch_valve_hyst`` of its set point, then closes. Why
+    these defaults (docs/model.md section 5): a small proportional valve opens in about
+    10-30 ms (time constant 10 ms); the set points sit 1.5 N inside the band, the tracking
+    error of the speed loop (about +-1.1 N at Table 1 when tracking a fixed tension), so the
+    band holds; 0.3 N is a pressure switch's few-percent hysteresis at 10-14 N.
 ``winch-tracking``
     Tension tracking of the eq. 24 damping command: ``e = |F| - F_ref``,
     ``F_ref = F_s + clip(c_damp dL/dt, -delta, delta)``.
 
-States after the swing: ``q_1..q_n`` [rad] then ``q_1'..q_n'`` [rad/s]. Outputs per winch:
+States after the swing: ``q_1..q_n`` [rad] then ``q_1'..q_n'`` [rad/s], then for
+``winch-deadband`` the valve spools ``u_1..u_n``. Outputs per winch:
 angle, speed, line speed, torque, mechanical power = tension x paid-out speed ``= -|F| r q'``
 (negative while the winch hauls in against the tension), stretch and reference tension;
 the report adds band adherence, winch duty and slack events (:mod:`cditm.laws.winch_report`).
@@ -60,17 +73,17 @@ from cditm.statics import Statics
 
 WINCH_PARAMS = ("winch_r", "winch_J", "winch_c", "k_tagline", "winch_speed_bw",
                 "winch_tension_bw", "winch_v_max", "winch_tau_max")
-# kernel parameter vector: the WINCH_PARAMS in this order, then c_damp
+VALVE_PARAMS = ("winch_valve_time", "winch_valve_margin", "winch_valve_hyst")
+# kernel parameter vector: the WINCH_PARAMS in this order, then c_damp, then VALVE_PARAMS
 LP_R, LP_J, LP_C, LP_K, LP_SPEED_BW, LP_TENSION_BW, LP_VMAX, LP_TAUMAX, LP_C_DAMP = range(9)
+LP_VALVE_TIME, LP_VALVE_MARGIN, LP_VALVE_HYST = 9, 10, 11
 # law slots of the scratch observations, per tagline
 S_STRETCH, S_TAU, S_TREF = O_LAW, O_LAW + 1, O_LAW + 2
 STEP_SAFETY = 0.5  # RK4 step <= STEP_SAFETY / fastest rate (stability limit is ~2.8)
-# The dead-band valve switches the speed command at the band edge, a discontinuity that a
-# fixed-step RK4 crosses at first order. Measured against dt = 0.05 ms (Table 1, 30 s): at
-# 3.3 ms the swing is off by up to 0.29 deg and T2 by 3.1 N; at 2 ms by 0.18 deg and 1.7 N;
-# at 1 ms by 0.07 deg and 1.0 N. 2 ms keeps a run within 7x the ideal law's cost; pass a
-# smaller ``dt`` for converged dead-band tensions.
-DEADBAND_MAX_DT = 0.002  # [s]
+# The dead-band valve's spool is a state (a first-order lag): the speed command is continuous
+# in time and only the spool's rate switches, so the default step converges (peak tension
+# within 0.1 % of dt / 8 at Table 1; tests/test_laws_valve.py). Before the valve had states,
+# its switch at the band edge needed a 2-ms cap on the step.
 DEG = 180.0 / math.pi
 
 # name: (unit, description); one output row per tagline, in this order
@@ -112,20 +125,34 @@ def _winch_derivatives(tracking, y, lines, lp, obs, dy, n_lines):  # pragma: no 
         delta = lines[k, L_DELTA]
         if tracking:
             ref = fs + clip(lp[LP_C_DAMP] * ldot, -delta, delta)
-            w_cmd = -(ldot + gain * (t - ref)) / r
+            w_cmd = clip(-(ldot + gain * (t - ref)) / r, -w_lim, w_lim)
         else:
-            lo = fs - delta
-            hi = fs + delta
-            if t.real > hi:
-                ref = hi + 0.0 * t
-                w_cmd = -(ldot + gain * (t - hi)) / r
-            elif t.real < lo:
-                ref = lo + 0.0 * t
-                w_cmd = -(ldot + gain * (t - lo)) / r
+            # the dead-band valve (module docstring): spool u in [-1, 1], a first-order lag
+            # toward the pressure switches' demand (+1 pay out, -1 haul in, 0 closed)
+            u = y[N_SWING_STATES + 2 * n_lines + k]
+            margin = min(lp[LP_VALVE_MARGIN], delta)
+            hyst = lp[LP_VALVE_HYST]
+            hi = fs + delta - margin  # pressure-switch set points
+            lo = fs - delta + margin
+            w_hi = -(ldot + gain * (t - hi)) / r  # tracking command at each set point
+            w_lo = -(ldot + gain * (t - lo)) / r
+            # a side opens at its set point and stays open while it still has line to move
+            # (the payload has not turned back) or the tension is within the hysteresis
+            if t.real > hi or (u.real > 0.5 and (w_hi.real < 0.0 or t.real > hi - hyst)):
+                target = 1.0
+            elif t.real < lo or (u.real < -0.5 and (w_lo.real > 0.0 or t.real < lo + hyst)):
+                target = -1.0
             else:
+                target = 0.0
+            dy[N_SWING_STATES + 2 * n_lines + k] = (target - u) / lp[LP_VALVE_TIME]
+            if u.real >= 0.0:  # pay-out side: lets line out only, tracking its set point
+                ref = hi + 0.0 * t
+                w_cmd = u * clip(w_hi, -w_lim, 0.0)
+            else:  # haul-in side: takes line in only
+                ref = lo + 0.0 * t
+                w_cmd = -u * clip(w_lo, 0.0, w_lim)
+            if target == 0.0 and abs(u.real) < 1e-3:
                 ref = t
-                w_cmd = 0.0 * t
-        w_cmd = clip(w_cmd, -w_lim, w_lim)
         tau = r * t + fric * w + inertia * lp[LP_SPEED_BW] * (w_cmd - w)
         tau = clip(tau, -tau_lim, tau_lim)
         dy[N_SWING_STATES + k] = w
@@ -150,6 +177,19 @@ def tracking_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - 
 @njit(cache=True, nogil=True)
 def outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - compiled
     """Per winch: q [deg], q' [deg/s], line speed, torque, power, stretch, T_ref (in order)."""
+    _outputs(y, obs, lines, lp, out, col, j, n_lines)
+
+
+@njit(cache=True, nogil=True)
+def deadband_outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - compiled
+    """:func:`outputs`, then the valve spool position of each winch."""
+    _outputs(y, obs, lines, lp, out, col, j, n_lines)
+    for k in range(n_lines):
+        out[col + 7 * n_lines + k, j] = y[N_SWING_STATES + 2 * n_lines + k] + 0.0
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - compiled
     r = lp[LP_R]
     for k in range(n_lines):
         o = O_LINES + O_LINE_W * k
@@ -181,8 +221,8 @@ def rhs_tracking(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover -
 def chunk_deadband(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
                    dy_last):  # pragma: no cover - compiled
     """RK4 chunk loop of ``winch-deadband`` (:func:`cditm.core.rk4.chunk_body`)."""
-    return chunk_body(tension, deadband_derivatives, outputs, y, base, h, k0, n_steps, stride,
-                      final, j_base, model, lines, lp, out, dy_last)
+    return chunk_body(tension, deadband_derivatives, deadband_outputs, y, base, h, k0, n_steps,
+                      stride, final, j_base, model, lines, lp, out, dy_last)
 
 
 @njit(cache=True, nogil=True)
@@ -199,21 +239,25 @@ class WinchDeadband(TensionLaw):
 
     name = "winch-deadband"
     description = "winch-driven elastic taglines (eqs. 22-23), dead-band valve as on the rig"
-    parameters = WINCH_PARAMS
+    parameters = (*WINCH_PARAMS, *VALVE_PARAMS)
     report_key = "winch"
     kernel = staticmethod(chunk_deadband)
     rhs = staticmethod(rhs_deadband)
     control = "deadband"
 
     def n_states(self, n_lines: int) -> int:
-        return 2 * n_lines
+        return (3 if self.control == "deadband" else 2) * n_lines
 
     def state_names(self, names: tuple[str, ...]) -> list[tuple[str, str]]:
-        return [(f"q_{n}", "rad") for n in names] + [(f"dq_{n}", "rad/s") for n in names]
+        out = [(f"q_{n}", "rad") for n in names] + [(f"dq_{n}", "rad/s") for n in names]
+        if self.control == "deadband":
+            out += [(f"valve_{n}", "1") for n in names]
+        return out
 
     def law_parameters(self, statics: Statics | None) -> np.ndarray:
         c = self.config
-        return np.array([*(getattr(c, n) for n in WINCH_PARAMS), c.c_damp], dtype=float)
+        return np.array([*(getattr(c, n) for n in WINCH_PARAMS), c.c_damp,
+                         *(getattr(c, n) for n in VALVE_PARAMS)], dtype=float)
 
     def initial_states(self, statics: Statics | None, lengths0: np.ndarray) -> np.ndarray:
         """Winch angles that give every tagline its pre-tension at t = 0, at rest.
@@ -222,7 +266,7 @@ class WinchDeadband(TensionLaw):
         starting pose (an initial swing or a tilted deck), so the run starts with ``F_ks``.
         """
         n = lengths0.size
-        y0 = np.zeros(2 * n)
+        y0 = np.zeros(self.n_states(n))
         if statics is not None and n:
             y0[:n] = (statics.lengths - lengths0) / self.config.winch_r
         return y0
@@ -239,20 +283,25 @@ class WinchDeadband(TensionLaw):
                  c.winch_speed_bw, c.winch_tension_bw, c.winch_c / c.winch_J]
         if self.control == "tracking":
             rates.append(c.c_damp / c.m_P)
+        else:
+            rates.append(1.0 / c.winch_valve_time)
         return max(rates)
 
     def max_step(self, statics: Statics | None, n_lines: int) -> float | None:
-        dt = STEP_SAFETY / self.fastest_rate(n_lines)
-        return min(dt, DEADBAND_MAX_DT) if self.control == "deadband" else dt
+        return STEP_SAFETY / self.fastest_rate(n_lines)
 
     def step_limit_reason(self) -> str:
         return ("the winch's fastest rate (rope stiffness k_tagline against winch_J and m_P, "
                 "the loop bandwidths, winch_c / winch_J)")
 
     def output_variables(self, names: tuple[str, ...]) -> list[tuple[str, str, str]]:
-        return [(f"{var}{k + 1}", unit, text.format(t=name))
-                for var, (unit, text) in WINCH_VARIABLES.items()
-                for k, name in enumerate(names)]
+        out = [(f"{var}{k + 1}", unit, text.format(t=name))
+               for var, (unit, text) in WINCH_VARIABLES.items()
+               for k, name in enumerate(names)]
+        if self.control == "deadband":
+            out += [(f"valve{k + 1}", "1", f"dead-band valve {name} spool position (+1 paying "
+                     f"out, -1 hauling in, 0 closed)") for k, name in enumerate(names)]
+        return out
 
     def report(self, result: Any) -> dict[str, Any]:
         return winch_report(result)
@@ -263,6 +312,8 @@ class WinchDeadband(TensionLaw):
     def describe(self) -> dict[str, Any]:
         out: dict[str, Any] = {"law": self.name, "control": self.control}
         out |= {n: float(getattr(self.config, n)) for n in WINCH_PARAMS}
+        if self.control == "deadband":
+            out |= {n: float(getattr(self.config, n)) for n in VALVE_PARAMS}
         return out
 
 
