@@ -25,7 +25,7 @@ TABLE1 = {
 DERIVED = ("F2s", "F3s", "delta2", "delta3")
 POSITIVE = ("L_PD", "L_O2D", "L_O2E", "L_EF", "L_HM", "L_MN", "m_P", "g", "F1s", "period",
             "winch_r", "winch_J", "k_tagline", "winch_speed_bw", "winch_tension_bw",
-            "winch_v_max", "winch_tau_max", "winch_valve_time")
+            "winch_v_max", "winch_tau_max", "winch_valve_time", "vf_sensor_bw")
 
 # Documented allowed ranges: name -> (lo, hi, lo_open, hi_open).
 INF = math.inf
@@ -33,7 +33,7 @@ RANGES = {name: (0.0, INF, True, True) for name in (*POSITIVE, "F2s", "F3s")}
 RANGES |= {name: (-INF, INF, True, True) for name in ("Lx", "Ly", "Lz", "dpsi_i0", "dpsi_o0")}
 RANGES |= {name: (0.0, INF, False, True) for name in ("L_O2H", "delta1", "delta2", "delta3",
                                                        "c_damp", "winch_c", "winch_valve_margin",
-                                                       "winch_valve_hyst")}
+                                                       "winch_valve_hyst", "vf_gain")}
 RANGES |= {
     "beta1": (0.0, 180.0, False, True), "beta2": (-90.0, 90.0, False, False),
     "theta2y": (0.0, 90.0, False, True), "theta2z": (-180.0, 180.0, False, False),
@@ -48,6 +48,7 @@ SECTION_OF = {
     **{n: "winch" for n in ("winch_r", "winch_J", "winch_c", "k_tagline", "winch_speed_bw",
                             "winch_tension_bw", "winch_v_max", "winch_tau_max",
                             "winch_valve_time", "winch_valve_margin", "winch_valve_hyst")},
+    **{n: "control" for n in ("vf_gain", "vf_sensor_bw")},
     **{n: "ship" for n in ("theta1x_amp", "theta1y_amp", "period")},
     **{n: "initial" for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")},
 }
@@ -339,7 +340,7 @@ def test_valid_configs_round_trip(values):
 @given(values=VALID_VALUES)
 def test_valid_configs_round_trip_through_toml(values, tmp_path_factory):
     lines = []
-    for section in ("geometry", "payload", "tension", "winch", "ship", "initial"):
+    for section in ("geometry", "payload", "tension", "winch", "control", "ship", "initial"):
         lines.append(f"[{section}]")
         for name, value in values.items():
             if SECTION_OF[name] == section:

@@ -153,6 +153,11 @@ PARAMS: tuple[ParamSpec, ...] = (
               lo=0.0),
     ParamSpec("winch_valve_hyst", 0.3, "N", "winch",
               "dead-band valve switch hysteresis (assumed: a pressure switch's few %)", lo=0.0),
+    # active tension laws (not in the paper; cditm.laws.velocity, cditm.laws.lqr)
+    ParamSpec("vf_gain", 2000.0, "N s/m", "control",
+              "velocity feedback gain on the measured swing velocity (laws velocity-*)", lo=0.0),
+    _pos("vf_sensor_bw", 30.0, "rad/s", "control",
+         "swing-rate sensor bandwidth (assumed: a 5-Hz IMU / encoder rate filter)"),
     # regular ship motion (Table 1: theta1y = 6 sin(pi t / 3))
     ParamSpec("theta1x_amp", 0.0, "deg", "ship", "ship pitch amplitude (about x1)",
               lo=-45.0, hi=45.0),
@@ -227,6 +232,8 @@ class Config:
     winch_valve_time: float = 0.01
     winch_valve_margin: float = 1.5
     winch_valve_hyst: float = 0.3
+    vf_gain: float = 2000.0
+    vf_sensor_bw: float = 30.0
     theta1x_amp: float = 0.0
     theta1y_amp: float = 6.0
     period: float = 6.0

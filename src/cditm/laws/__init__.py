@@ -17,6 +17,9 @@ Laws
 ``winch-deadband`` (alias ``winch``), ``winch-tracking``
     Winch-driven elastic taglines (eqs. 22-23) under the rig's dead-band control or tracking
     the eq. 24 damping command (:mod:`.winch`).
+``velocity-crane``, ``velocity-inertial`` (and ``-winch``)
+    Active velocity feedback on the swing rate a jib encoder or a hook IMU measures, within
+    the band; with the ideal actuator or a winch tracking the command (:mod:`.velocity`).
 """
 
 from __future__ import annotations
@@ -30,6 +33,12 @@ from cditm.laws.base import TensionLaw
 from cditm.laws.constant import ConstantTension
 from cditm.laws.damping import DampingTension
 from cditm.laws.none import NoTaglines
+from cditm.laws.velocity import (
+    VelocityCrane,
+    VelocityCraneWinch,
+    VelocityInertial,
+    VelocityInertialWinch,
+)
 from cditm.laws.winch import WinchDeadband, WinchTracking
 
 _REGISTRY: dict[str, Callable[[Config], TensionLaw]] = {
@@ -39,6 +48,10 @@ _REGISTRY: dict[str, Callable[[Config], TensionLaw]] = {
     "winch": WinchDeadband,
     "winch-deadband": WinchDeadband,
     "winch-tracking": WinchTracking,
+    "velocity-crane": VelocityCrane,
+    "velocity-inertial": VelocityInertial,
+    "velocity-crane-winch": VelocityCraneWinch,
+    "velocity-inertial-winch": VelocityInertialWinch,
 }
 
 __all__ = ["TensionLaw", "law_names", "make_law", "register_law"]

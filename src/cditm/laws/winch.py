@@ -283,7 +283,7 @@ class WinchDeadband(TensionLaw):
                  c.winch_speed_bw, c.winch_tension_bw, c.winch_c / c.winch_J]
         if self.control == "tracking":
             rates.append(c.c_damp / c.m_P)
-        else:
+        elif self.control == "deadband":
             rates.append(1.0 / c.winch_valve_time)
         return max(rates)
 
