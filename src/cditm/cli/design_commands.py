@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -108,9 +109,57 @@ def format_result(r: dict[str, Any]) -> str:
 
 
 def cmd_calibrate(args: argparse.Namespace) -> int:
-    from cditm.design.calibrate import calibrate_command
+    from cditm.cli.common import load_config
+    from cditm.design.calibrate import calibrate
+    from cditm.settings import load_run_settings
+    from cditm.studies.rigdata import read_measured_csv
 
-    return calibrate_command(args)
+    config = load_config(args)
+    run = load_run_settings(args.config).updated(law=args.law, window_start=args.window_start)
+    if args.out:
+        from cditm.output import check_output_path
+
+        check_output_path(args.out, (".toml",), "--out")
+    measured = read_measured_csv(args.measured)
+    names = [w.strip() for w in args.fit.split(",")]
+    signals = [w.strip() for w in args.signals.split(",")] if args.signals else None
+    rep = calibrate(measured, config, run.law, names, signals, run.window_start)
+    cfg = rep.pop("config")
+    rep = {"measured": args.measured, **rep}
+    if args.out:
+        from cditm.design.tomlio import write_config_toml
+
+        fit = rep["fit"]
+        comments = [f"cditm calibrate: {args.measured}, law {run.law}, fitted "
+                    + ", ".join(f"{k} = {v['value']:.6g} {v['unit']} (95 % CI "
+                                f"{v['ci95'][0]:.6g}-{v['ci95'][1]:.6g})"
+                                for k, v in fit.items()),
+                    "residual RMS: " + ", ".join(f"{k} {v['rms']:.4g} {v['unit']}"
+                                                 for k, v in rep["signals"].items())]
+        if "lag" in fit:
+            comments.append(f"the record lags the model by {fit['lag']['value']:.6g} s (not a "
+                            f"model parameter: shift the record to compare)")
+        write_config_toml(args.out, cfg, {"law": run.law, "window_start": run.window_start},
+                          comments)
+        rep["out"] = args.out
+    if args.json:
+        print_json(rep)
+        return 0
+    w0, w1 = rep["window_s"]
+    print(f"cditm calibrate: {args.measured}, law {rep['law']}, window {w0:g}-{w1:g} s, "
+          f"{rep['samples']} samples x {len(rep['signals'])} signals, {rep['runs']} runs")
+    print(f"{'parameter':<18}{'start':>12}{'fitted':>14}{'std error':>12}{'95 % interval':>28}")
+    for name, f in rep["fit"].items():
+        ci = f"{f['ci95'][0]:.6g} - {f['ci95'][1]:.6g}"
+        print(f"{name:<18}{f['start']:>12.6g}{f['value']:>14.6g}{f['std_error']:>12.4g}"
+              f"{ci:>28}  {f['unit']}" + ("  (at its bound)" if f["at_bound"] else ""))
+    print("residual RMS: " + ", ".join(f"{k} {v['rms']:.4g} {v['unit']}"
+                                       for k, v in rep["signals"].items())
+          + f"; normalised {rep['rms_normalised']:.4g} (start "
+            f"{math.sqrt(2 * rep['cost_start'] / rep['residuals']):.4g})")
+    if "out" in rep:
+        print(f"wrote {rep['out']}")
+    return 0
 
 
 COMMANDS = {"optimize": cmd_optimize, "calibrate": cmd_calibrate}
