@@ -30,7 +30,8 @@ EXPECTED_UNITS = {
     "winch_r": "m", "winch_J": "kg m^2", "winch_c": "N m s/rad", "k_tagline": "N/m",
     "winch_speed_bw": "rad/s", "winch_tension_bw": "rad/s", "winch_v_max": "m/s",
     "winch_tau_max": "N m", "winch_valve_time": "s", "winch_valve_margin": "N",
-    "winch_valve_hyst": "N", "vf_gain": "N s/m", "vf_sensor_bw": "rad/s",
+    "winch_valve_hyst": "N", "vf_gain": "N s/m", "sensor_bw": "rad/s",
+    "lqr_swing": "deg", "lqr_tension": "N",
 }
 TABLE1 = {
     "L_PD": 1.2, "L_O2D": 1.2, "L_O2E": 1.2, "L_EF": 0.5, "L_O2H": 0.32, "L_HM": 0.25,

@@ -25,7 +25,8 @@ TABLE1 = {
 DERIVED = ("F2s", "F3s", "delta2", "delta3")
 POSITIVE = ("L_PD", "L_O2D", "L_O2E", "L_EF", "L_HM", "L_MN", "m_P", "g", "F1s", "period",
             "winch_r", "winch_J", "k_tagline", "winch_speed_bw", "winch_tension_bw",
-            "winch_v_max", "winch_tau_max", "winch_valve_time", "vf_sensor_bw")
+            "winch_v_max", "winch_tau_max", "winch_valve_time", "sensor_bw", "lqr_swing",
+            "lqr_tension")
 
 # Documented allowed ranges: name -> (lo, hi, lo_open, hi_open).
 INF = math.inf
@@ -48,7 +49,7 @@ SECTION_OF = {
     **{n: "winch" for n in ("winch_r", "winch_J", "winch_c", "k_tagline", "winch_speed_bw",
                             "winch_tension_bw", "winch_v_max", "winch_tau_max",
                             "winch_valve_time", "winch_valve_margin", "winch_valve_hyst")},
-    **{n: "control" for n in ("vf_gain", "vf_sensor_bw")},
+    **{n: "control" for n in ("vf_gain", "sensor_bw", "lqr_swing", "lqr_tension")},
     **{n: "ship" for n in ("theta1x_amp", "theta1y_amp", "period")},
     **{n: "initial" for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")},
 }

@@ -14,13 +14,13 @@ T_END = 12.0
 def test_crane_frame_feedback_with_a_fast_sensor_is_eq_24():
     """Along a tagline the payload's velocity relative to the crane is -dL/dt, exactly, so
     crane-frame velocity feedback with a fast sensor is the eq. 24 damping law."""
-    cfg = Config(theta1y_amp=8.0, vf_gain=2000.0, c_damp=2000.0, vf_sensor_bw=3000.0)
+    cfg = Config(theta1y_amp=8.0, vf_gain=2000.0, c_damp=2000.0, sensor_bw=3000.0)
     a = cditm.simulate(cfg, law="velocity-crane", t_end=T_END, dt=1e-4)
     b = cditm.simulate(cfg, law="damping", t_end=T_END, dt=1e-4)
     late = a.t > 0.1  # the sensor starts from zero
     assert np.max(np.abs(a["psi_i"] - b["psi_i"])) < 0.02
     assert np.max(np.abs(a["T1"] - b["T1"])[late]) < 0.5
-    slow = cditm.simulate(cfg.replace(vf_sensor_bw=5.0), law="velocity-crane", t_end=T_END)
+    slow = cditm.simulate(cfg.replace(sensor_bw=5.0), law="velocity-crane", t_end=T_END)
     assert np.max(np.abs(slow["psi_i"] - b["psi_i"])) > 0.1  # the sensor's lag shows
 
 

@@ -156,8 +156,12 @@ PARAMS: tuple[ParamSpec, ...] = (
     # active tension laws (not in the paper; cditm.laws.velocity, cditm.laws.lqr)
     ParamSpec("vf_gain", 2000.0, "N s/m", "control",
               "velocity feedback gain on the measured swing velocity (laws velocity-*)", lo=0.0),
-    _pos("vf_sensor_bw", 30.0, "rad/s", "control",
-         "swing-rate sensor bandwidth (assumed: a 5-Hz IMU / encoder rate filter)"),
+    _pos("sensor_bw", 30.0, "rad/s", "control",
+         "swing sensor bandwidth of the active laws (assumed: a 5-Hz IMU / encoder filter)"),
+    _pos("lqr_swing", 2.0, "deg", "control",
+         "LQR weight: the swing one would accept (Bryson's rule; laws lqr-*)"),
+    _pos("lqr_tension", 10.0, "N", "control",
+         "LQR weight: the tension change one would spend (Bryson's rule; laws lqr-*)"),
     # regular ship motion (Table 1: theta1y = 6 sin(pi t / 3))
     ParamSpec("theta1x_amp", 0.0, "deg", "ship", "ship pitch amplitude (about x1)",
               lo=-45.0, hi=45.0),
@@ -233,7 +237,9 @@ class Config:
     winch_valve_margin: float = 1.5
     winch_valve_hyst: float = 0.3
     vf_gain: float = 2000.0
-    vf_sensor_bw: float = 30.0
+    sensor_bw: float = 30.0
+    lqr_swing: float = 2.0
+    lqr_tension: float = 10.0
     theta1x_amp: float = 0.0
     theta1y_amp: float = 6.0
     period: float = 6.0

@@ -20,6 +20,9 @@ Laws
 ``velocity-crane``, ``velocity-inertial`` (and ``-winch``)
     Active velocity feedback on the swing rate a jib encoder or a hook IMU measures, within
     the band; with the ideal actuator or a winch tracking the command (:mod:`.velocity`).
+``lqr-crane``, ``lqr-inertial`` (and ``-winch``)
+    LQR state feedback designed on the linear model (:func:`cditm.linearize`), within the
+    band (:mod:`.lqr`).
 """
 
 from __future__ import annotations
@@ -32,6 +35,7 @@ from cditm.errors import ConfigError
 from cditm.laws.base import TensionLaw
 from cditm.laws.constant import ConstantTension
 from cditm.laws.damping import DampingTension
+from cditm.laws.lqr import LqrCrane, LqrCraneWinch, LqrInertial, LqrInertialWinch
 from cditm.laws.none import NoTaglines
 from cditm.laws.velocity import (
     VelocityCrane,
@@ -52,6 +56,10 @@ _REGISTRY: dict[str, Callable[[Config], TensionLaw]] = {
     "velocity-inertial": VelocityInertial,
     "velocity-crane-winch": VelocityCraneWinch,
     "velocity-inertial-winch": VelocityInertialWinch,
+    "lqr-crane": LqrCrane,
+    "lqr-inertial": LqrInertial,
+    "lqr-crane-winch": LqrCraneWinch,
+    "lqr-inertial-winch": LqrInertialWinch,
 }
 
 __all__ = ["TensionLaw", "law_names", "make_law", "register_law"]

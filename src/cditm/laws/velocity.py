@@ -5,7 +5,7 @@ eq. 24 around the pre-tension, the gain ``c_v`` = ``vf_gain`` [N s/m] on the pay
 velocity ``v`` as a sensor measures it, resolved along the tagline's direction ``n_k`` (from
 its attachment point toward its anchor). The force change ``-c_v sum_k n_k n_k^T v`` is a
 damper (positive semi-definite): it takes energy out of the measured motion. The sensor is a
-first-order filter of bandwidth ``vf_sensor_bw`` [rad/s] (its states are the law's):
+first-order filter of bandwidth ``sensor_bw`` [rad/s] (its states are the law's):
 
 ``velocity-crane`` (jib encoder)
     ``v`` is the payload's velocity relative to the crane, from the crane-frame swing (eq. 1)
@@ -50,7 +50,7 @@ from cditm.laws.winch import tension as _rope
 from cditm.laws.winch_command import LP_LAW, CommandWinch, track_command
 from cditm.statics import Statics
 
-VF_PARAMS = ("vf_gain", "vf_sensor_bw")
+VF_PARAMS = ("vf_gain", "sensor_bw")
 # the law's parameter block (from offset p0): first state index of the sensor, gain, bandwidth,
 # then (inertial) the allocation a_k, b_k of each tagline
 B_S0, B_GAIN, B_BW, B_ALLOC = 0, 1, 2, 3
@@ -213,7 +213,7 @@ def rest_allocation(config, statics: Statics) -> np.ndarray:
 
 def _vf_step(config, rates: list[float]) -> float | None:
     c = config
-    limits = [0.5 / c.vf_sensor_bw] + [0.5 / r for r in rates if r > 0]
+    limits = [0.5 / c.sensor_bw] + [0.5 / r for r in rates if r > 0]
     if c.vf_gain > 0:
         limits.append(c.m_P / c.vf_gain)
     return min(limits)
@@ -241,7 +241,7 @@ class VelocityCrane(TensionLaw):
 
     def block(self, statics: Statics | None, s0: int) -> np.ndarray:
         c = self.config
-        out = [float(s0), c.vf_gain, c.vf_sensor_bw]
+        out = [float(s0), c.vf_gain, c.sensor_bw]
         if self.frame == "inertial" and statics is not None:
             out += list(rest_allocation(c, statics))
         return np.array(out)
@@ -256,7 +256,7 @@ class VelocityCrane(TensionLaw):
         return _vf_step(self.config, []) if n_lines else None
 
     def step_limit_reason(self) -> str:
-        return "vf_gain on m_P (dt <= m_P / vf_gain) and the sensor bandwidth vf_sensor_bw"
+        return "vf_gain on m_P (dt <= m_P / vf_gain) and the sensor bandwidth sensor_bw"
 
     def describe(self) -> dict[str, object]:
         return {"law": self.name, "frame": self.frame,
@@ -301,7 +301,7 @@ class VelocityCraneWinch(CommandWinch):
 
     def law_rates(self) -> list[float]:
         c = self.config
-        return [c.vf_sensor_bw, c.vf_gain / c.m_P]
+        return [c.sensor_bw, c.vf_gain / c.m_P]
 
     def describe(self) -> dict[str, object]:
         return {**super().describe(), **self._ideal().describe(), "law": self.name}

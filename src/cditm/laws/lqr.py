@@ -1,0 +1,338 @@
+"""Active LQR state feedback from the linear model, saturated to the tension band.
+
+Design model: :func:`cditm.linearize` of the eq. 24 law in split form about the rest pose
+(:class:`cditm.linear.linearize.TaglineSplit`): with the tension changes ``dT`` as the input,
+``x' = A x + G dT`` (``A`` the constant-tension system, ``G = dx'/dT``), ``x`` the swing and
+its rates. The gain ``K`` minimises ``int x^T Q x + dT^T R dT dt`` (python-control
+``lqr``), with Bryson's weights (Bryson and Ho, *Applied Optimal Control*, 1975, sec. 5.4):
+``Q = diag(1/a^2, 1/a^2, 1/(w a)^2, 1/(w a)^2)``, ``a`` = ``lqr_swing`` (the swing one would
+accept, [deg] at the edge), ``w = sqrt(g / L_PD)``, and ``R = I / f^2``, ``f`` =
+``lqr_tension`` [N] (the tension change one would spend on it). Each tagline then pulls
+``|F_k| = F_ks + clip(-K_k s, -delta_k, delta_k)``, ``s`` the measured state through a
+first-order sensor filter of bandwidth ``sensor_bw`` (the law's states):
+
+``lqr-crane``
+    ``s`` is the swing relative to the crane, reconstructed from the taglines' lengths and
+    length rates (the winch encoders; equivalently a jib encoder): at small swing
+    ``dL = M dpsi`` with ``M = dL/dpsi`` at rest, so ``s = [M^+ (L - L_s), M^+ dL/dt]``. It
+    drives the payload toward the crane's vertical: what reduces the crane-frame swing.
+``lqr-inertial``
+    ``s`` is the inertial swing and its rates (an IMU on the hook) less the rest pose: it
+    holds the payload still in space.
+
+The ship's motion is a disturbance to this design (the model is about the ship at rest). Each
+has a ``-winch`` variant: the winch of ``winch-tracking`` following the command
+(:mod:`cditm.laws.winch_command`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from cditm.config import Config
+from cditm.core.layout import (
+    L_DELTA,
+    L_FS,
+    L_REST,
+    N_SWING_STATES,
+    O_LDOT,
+    O_LENGTH,
+    O_LINE_W,
+    O_LINES,
+)
+from cditm.core.pendulum import clip, evaluate, no_outputs
+from cditm.core.rk4 import chunk_body
+from cditm.errors import ConfigError
+from cditm.laws.base import TensionLaw
+from cditm.laws.winch import outputs as winch_outputs
+from cditm.laws.winch import tension as _rope
+from cditm.laws.winch_command import LP_LAW, CommandWinch, track_command
+from cditm.statics import Statics
+
+LQR_PARAMS = ("lqr_swing", "lqr_tension", "sensor_bw")
+# parameter block from p0: first sensor state, bandwidth, then K (n x 4, row-major), then
+# the measurement map: crane: M^+ (2 x n, row-major); inertial: the rest swing (4)
+B_S0, B_BW, B_K = 0, 1, 2
+N_S = 4  # sensor states: swing [rad] and rates [rad/s]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _command(p0, k, y, lines, lp):  # pragma: no cover - compiled
+    s0 = int(lp[p0 + B_S0])
+    u = 0.0 * y[0]
+    for i in range(N_S):
+        u -= lp[p0 + B_K + N_S * k + i] * y[s0 + i]
+    delta = lines[k, L_DELTA]
+    return lines[k, L_FS] + clip(u, -delta, delta)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _crane_sensor(p0, y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
+    s0 = int(lp[p0 + B_S0])
+    bw = lp[p0 + B_BW]
+    m0 = p0 + B_K + N_S * n_lines
+    for a in range(2):
+        angle = 0.0 * y[0]
+        rate = 0.0 * y[0]
+        for j in range(n_lines):
+            o = O_LINES + O_LINE_W * j
+            w = lp[m0 + n_lines * a + j]
+            angle += w * (obs[o + O_LENGTH] - lines[j, L_REST])
+            rate += w * obs[o + O_LDOT]
+        dy[s0 + a] = bw * (angle - y[s0 + a])
+        dy[s0 + 2 + a] = bw * (rate - y[s0 + 2 + a])
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _inertial_sensor(p0, y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
+    s0 = int(lp[p0 + B_S0])
+    bw = lp[p0 + B_BW]
+    m0 = p0 + B_K + N_S * n_lines
+    for i in range(N_S):
+        dy[s0 + i] = bw * (y[i] - lp[m0 + i] - y[s0 + i])
+
+
+@njit(cache=True, nogil=True)
+def crane_tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
+    return _command(0, k, y, lines, lp)
+
+
+@njit(cache=True, nogil=True)
+def crane_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
+    _crane_sensor(0, y, lines, lp, obs, dy, n_lines)
+
+
+@njit(cache=True, nogil=True)
+def inertial_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
+    _inertial_sensor(0, y, lines, lp, obs, dy, n_lines)
+
+
+@njit(cache=True, nogil=True)
+def crane_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    evaluate(crane_tension, crane_derivatives, y, base, row, model, lines, lp, dy, obs)
+
+
+@njit(cache=True, nogil=True)
+def crane_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
+                dy_last):  # pragma: no cover - compiled
+    return chunk_body(crane_tension, crane_derivatives, no_outputs, y, base, h, k0, n_steps,
+                      stride, final, j_base, model, lines, lp, out, dy_last)
+
+
+@njit(cache=True, nogil=True)
+def inertial_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    evaluate(crane_tension, inertial_derivatives, y, base, row, model, lines, lp, dy, obs)
+
+
+@njit(cache=True, nogil=True)
+def inertial_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
+                   dy_last):  # pragma: no cover - compiled
+    return chunk_body(crane_tension, inertial_derivatives, no_outputs, y, base, h, k0,
+                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last)
+
+
+@njit(cache=True, nogil=True)
+def _winch_command(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
+    return _command(LP_LAW, k, y, lines, lp)
+
+
+@njit(cache=True, nogil=True)
+def crane_winch_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
+    track_command(_winch_command, y, lines, lp, obs, dy, n_lines)
+    _crane_sensor(LP_LAW, y, lines, lp, obs, dy, n_lines)
+
+
+@njit(cache=True, nogil=True)
+def inertial_winch_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
+    track_command(_winch_command, y, lines, lp, obs, dy, n_lines)
+    _inertial_sensor(LP_LAW, y, lines, lp, obs, dy, n_lines)
+
+
+@njit(cache=True, nogil=True)
+def crane_winch_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    evaluate(_rope, crane_winch_derivatives, y, base, row, model, lines, lp, dy, obs)
+
+
+@njit(cache=True, nogil=True)
+def crane_winch_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
+                      dy_last):  # pragma: no cover - compiled
+    return chunk_body(_rope, crane_winch_derivatives, winch_outputs, y, base, h, k0, n_steps,
+                      stride, final, j_base, model, lines, lp, out, dy_last)
+
+
+@njit(cache=True, nogil=True)
+def inertial_winch_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
+    evaluate(_rope, inertial_winch_derivatives, y, base, row, model, lines, lp, dy, obs)
+
+
+@njit(cache=True, nogil=True)
+def inertial_winch_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
+                         dy_last):  # pragma: no cover - compiled
+    return chunk_body(_rope, inertial_winch_derivatives, winch_outputs, y, base, h, k0,
+                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last)
+
+
+@dataclass(frozen=True)
+class LqrDesign:
+    """The gain and what the sensors need (SI).
+
+    Attributes
+    ----------
+    K : ndarray, shape (n, 4)
+        Tension change per state [N/rad, N s/rad]: ``dT = -K s``.
+    M_pinv : ndarray, shape (2, n)
+        Swing per tagline length change at rest [rad/m] (``M^+``).
+    rest : ndarray, shape (4,)
+        The rest swing and rates (inertial) [rad, rad/s].
+    poles : ndarray
+        Closed-loop eigenvalues of the linear design [1/s].
+    """
+
+    K: np.ndarray
+    M_pinv: np.ndarray
+    rest: np.ndarray
+    poles: np.ndarray
+
+
+def _tagline_key(config: Config) -> Config:
+    """The parts of the configuration the design depends on (not the ship's motion)."""
+    return config.replace(theta1x_amp=0.0, theta1y_amp=0.0, psi_i0=0.0, psi_o0=0.0,
+                          dpsi_i0=0.0, dpsi_o0=0.0)
+
+
+def lqr_design(config: Config) -> LqrDesign:
+    """The LQR gain of ``config`` (module docstring), memoised on the configuration."""
+    return _design(_tagline_key(config))
+
+
+@functools.lru_cache(maxsize=256)
+def _design(config: Config) -> LqrDesign:
+    import control
+
+    from cditm.linear import linearize
+
+    lin = linearize(config, law="damping")
+    split = lin.split
+    if split is None:
+        raise ConfigError("LQR: the mechanism has no taglines to control")
+    a, g = split.constant.A[:N_S, :N_S], split.G[:N_S]
+    if a.shape != (N_S, N_S):
+        raise ConfigError("LQR: the linear model's swing states are not the four expected")
+    amp = math.radians(config.lqr_swing)
+    w = math.sqrt(config.g / config.L_PD)
+    q = np.diag([1 / amp ** 2, 1 / amp ** 2, 1 / (w * amp) ** 2, 1 / (w * amp) ** 2])
+    r = np.eye(g.shape[1]) / config.lqr_tension ** 2
+    try:
+        k, _, poles = control.lqr(a, g, q, r)
+    except Exception as exc:  # python-control raises several kinds for an unstabilisable pair
+        raise ConfigError(f"LQR design failed for this configuration: {exc}") from None
+    m = split.Ly[:, 2:4]  # dL/dpsi at rest (the rates' columns of dL/dt)
+    return LqrDesign(np.asarray(k), np.linalg.pinv(m), np.asarray(lin.x0[:N_S]),
+                     np.asarray(poles))
+
+
+@dataclass(frozen=True)
+class LqrCrane(TensionLaw):
+    """LQR on the swing relative to the crane (from the tagline lengths), within the band."""
+
+    name = "lqr-crane"
+    description = ("F_s + clip(-K s, -delta, delta): LQR of the linear model, s the swing "
+                   "relative to the crane from the tagline lengths (filtered)")
+    parameters = LQR_PARAMS
+    kernel = staticmethod(crane_chunk)
+    rhs = staticmethod(crane_rhs)
+    frame = "crane"
+
+    def n_states(self, n_lines: int) -> int:
+        return N_S
+
+    def state_names(self, names: tuple[str, ...]) -> list[tuple[str, str]]:
+        return [("lqr_psi_i", "rad"), ("lqr_psi_o", "rad"), ("lqr_dpsi_i", "rad/s"),
+                ("lqr_dpsi_o", "rad/s")]
+
+    def block(self, statics: Statics | None, s0: int) -> np.ndarray:
+        if statics is None:
+            return np.array([float(s0), self.config.sensor_bw])
+        d = lqr_design(self.config)
+        tail = d.M_pinv.ravel() if self.frame == "crane" else d.rest
+        return np.concatenate([[float(s0), self.config.sensor_bw], d.K.ravel(), tail])
+
+    def law_parameters(self, statics: Statics | None) -> np.ndarray:
+        return self.block(statics, N_SWING_STATES)
+
+    def initial_states(self, statics: Statics | None, lengths0: np.ndarray) -> np.ndarray:
+        return np.zeros(N_S)
+
+    def max_step(self, statics: Statics | None, n_lines: int) -> float | None:
+        if statics is None or not n_lines:
+            return None
+        d = lqr_design(self.config)
+        fastest = max(self.config.sensor_bw, float(np.max(np.abs(d.poles))))
+        return 0.5 / fastest
+
+    def step_limit_reason(self) -> str:
+        return "the sensor bandwidth sensor_bw and the fastest closed-loop pole of the design"
+
+    def describe(self) -> dict[str, object]:
+        return {"law": self.name, "frame": self.frame,
+                **{n: float(getattr(self.config, n)) for n in LQR_PARAMS}}
+
+
+@dataclass(frozen=True)
+class LqrInertial(LqrCrane):
+    """LQR on the inertial swing (an IMU on the hook), within the band."""
+
+    name = "lqr-inertial"
+    description = ("F_s + clip(-K s, -delta, delta): LQR of the linear model, s the inertial "
+                   "swing (IMU on the hook, filtered)")
+    kernel = staticmethod(inertial_chunk)
+    rhs = staticmethod(inertial_rhs)
+    frame = "inertial"
+
+
+@dataclass(frozen=True)
+class LqrCraneWinch(CommandWinch):
+    """Winch-driven taglines (eqs. 22-23) tracking ``lqr-crane``'s command."""
+
+    name = "lqr-crane-winch"
+    description = "winch-driven taglines (eqs. 22-23) tracking the lqr-crane command"
+    parameters = (*CommandWinch.parameters[:-1], *LQR_PARAMS)
+    kernel = staticmethod(crane_winch_chunk)
+    rhs = staticmethod(crane_winch_rhs)
+    frame = "crane"
+
+    def _ideal(self) -> LqrCrane:
+        return (LqrCrane if self.frame == "crane" else LqrInertial)(self.config)
+
+    def law_states(self, n_lines: int) -> int:
+        return N_S
+
+    def law_state_names(self, names: tuple[str, ...]) -> list[tuple[str, str]]:
+        return self._ideal().state_names(names)
+
+    def law_block(self, statics: Statics | None) -> np.ndarray:
+        n = statics.n_lines if statics is not None else 0
+        return self._ideal().block(statics, N_SWING_STATES + 2 * n)
+
+    def law_rates(self) -> list[float]:
+        d = lqr_design(self.config)
+        return [self.config.sensor_bw, float(np.max(np.abs(d.poles)))]
+
+    def describe(self) -> dict[str, object]:
+        return {**super().describe(), **self._ideal().describe(), "law": self.name}
+
+
+@dataclass(frozen=True)
+class LqrInertialWinch(LqrCraneWinch):
+    """Winch-driven taglines (eqs. 22-23) tracking ``lqr-inertial``'s command."""
+
+    name = "lqr-inertial-winch"
+    description = "winch-driven taglines (eqs. 22-23) tracking the lqr-inertial command"
+    kernel = staticmethod(inertial_winch_chunk)
+    rhs = staticmethod(inertial_winch_rhs)
+    frame = "inertial"
