@@ -17,6 +17,15 @@ def test_design_is_stable_and_damps_more_than_constant_tensions():
     open_loop = np.linalg.eigvals(lin.A[:4, :4]).real.max()
     assert d.poles.real.max() < -0.5 < open_loop + 0.5  # open loop: undamped (~0)
     assert d.K.shape == (3, 4)
+    # the gain is python-control's lqr of the linear model's swing block
+    import control
+
+    split = cditm.linearize(STILL, law="damping").split
+    a, g = split.constant.A[:4, :4], split.G[:4]
+    amp, w = np.radians(STILL.lqr_swing), np.sqrt(STILL.g / STILL.L_PD)
+    q = np.diag([1 / amp**2, 1 / amp**2, 1 / (w * amp) ** 2, 1 / (w * amp) ** 2])
+    k, _, _ = control.lqr(a, g, q, np.eye(3) / STILL.lqr_tension**2)
+    np.testing.assert_allclose(d.K, k, rtol=1e-6, atol=1e-9)
     # memoised on what the design depends on, not the ship's motion
     assert lqr_design(STILL.replace(theta1y_amp=8.0)) is d
 

@@ -88,3 +88,49 @@ def plot_search(outcome: Any, path: str | Path) -> Path:
                  fontsize=9)
     fig.tight_layout()
     return save_figure(fig, path, dpi=110, option="--out-dir")
+
+
+def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
+                geometries: list[str], rolls: list[float], laws: list[str], threshold: float,
+                path: str | Path) -> Path:
+    """Peak reduction against maximum tagline tension: one line per law (its non-dominated
+    designs), one panel per roll amplitude (rows) and geometry (columns).
+
+    Parameters
+    ----------
+    fronts : dict
+        ``(geometry, law, roll) -> [{"max_tension": N, "reduction": fraction}, ...]``.
+    geometries, rolls, laws : list
+        Panel columns, rows [deg] and lines.
+    threshold : float
+        The paper's reduction claim (a dashed line).
+    path : str or Path
+        Output figure, written atomically.
+    """
+    path = check_figure_path(path, "figure")
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(rolls), len(geometries), figsize=(5.2 * len(geometries),
+                                                                   3.6 * len(rolls)),
+                             sharex=True, sharey=True, squeeze=False)
+    for r, roll in enumerate(rolls):
+        for g, geo in enumerate(geometries):
+            ax = axes[r][g]
+            for law in laws:
+                pts = fronts.get((geo, law, roll), [])
+                if pts:
+                    ax.plot([p["max_tension"] for p in pts],
+                            [100 * p["reduction"] for p in pts], "-o", ms=3, lw=1.2,
+                            label=law)
+            ax.axhline(100 * threshold, color="k", ls="--", lw=0.8)
+            ax.set_title(f"{geo}, roll {roll:g} deg", fontsize=9)
+            ax.grid(alpha=0.3)
+            if g == 0:
+                ax.set_ylabel("peak psi_i reduction [%]")
+            if r == len(rolls) - 1:
+                ax.set_xlabel("max tagline tension [N]")
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle("What it takes: peak crane-frame swing reduction against the largest tagline "
+                 "tension (non-dominated designs per law; dashed: the paper's 76 %)",
+                 fontsize=9)
+    fig.tight_layout()
+    return save_figure(fig, path, dpi=110, option="figure")

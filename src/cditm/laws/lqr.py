@@ -3,8 +3,10 @@
 Design model: :func:`cditm.linearize` of the eq. 24 law in split form about the rest pose
 (:class:`cditm.linear.linearize.TaglineSplit`): with the tension changes ``dT`` as the input,
 ``x' = A x + G dT`` (``A`` the constant-tension system, ``G = dx'/dT``), ``x`` the swing and
-its rates. The gain ``K`` minimises ``int x^T Q x + dT^T R dT dt`` (python-control
-``lqr``), with Bryson's weights (Bryson and Ho, *Applied Optimal Control*, 1975, sec. 5.4):
+its rates. The gain ``K = R^-1 G^T P`` minimises ``int x^T Q x + dT^T R dT dt``, ``P`` the
+solution of the continuous algebraic Riccati equation (what python-control's ``lqr``
+returns; SciPy's solver is called directly to spare its import), with Bryson's weights
+(Bryson and Ho, *Applied Optimal Control*, 1975, sec. 5.4):
 ``Q = diag(1/a^2, 1/a^2, 1/(w a)^2, 1/(w a)^2)``, ``a`` = ``lqr_swing`` (the swing one would
 accept, [deg] at the edge), ``w = sqrt(g / L_PD)``, and ``R = I / f^2``, ``f`` =
 ``lqr_tension`` [N] (the tension change one would spend on it). Each tagline then pulls
@@ -212,7 +214,7 @@ def lqr_design(config: Config) -> LqrDesign:
 
 @functools.lru_cache(maxsize=256)
 def _design(config: Config) -> LqrDesign:
-    import control
+    from scipy.linalg import solve_continuous_are
 
     from cditm.linear import linearize
 
@@ -227,10 +229,12 @@ def _design(config: Config) -> LqrDesign:
     w = math.sqrt(config.g / config.L_PD)
     q = np.diag([1 / amp ** 2, 1 / amp ** 2, 1 / (w * amp) ** 2, 1 / (w * amp) ** 2])
     r = np.eye(g.shape[1]) / config.lqr_tension ** 2
-    try:
-        k, _, poles = control.lqr(a, g, q, r)
-    except Exception as exc:  # python-control raises several kinds for an unstabilisable pair
+    try:  # python-control's lqr, without its import time (tests compare the two)
+        p = solve_continuous_are(a, g, q, r)
+    except (np.linalg.LinAlgError, ValueError) as exc:
         raise ConfigError(f"LQR design failed for this configuration: {exc}") from None
+    k = np.linalg.solve(r, g.T @ p)
+    poles = np.linalg.eigvals(a - g @ k)
     m = split.Ly[:, 2:4]  # dL/dpsi at rest (the rates' columns of dL/dt)
     return LqrDesign(np.asarray(k), np.linalg.pinv(m), np.asarray(lin.x0[:N_S]),
                      np.asarray(poles))

@@ -439,12 +439,18 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
     linear = linear_study.run_linear_study()  # counted with the figures in the timing
     linear_study.write_figure(linear, out_dir / "rao_with_vs_without.png")
     info_figures = ["rao_with_vs_without.png"]
+    from cditm.studies import what_it_takes  # peak reduction against tension (issue 12)
+
+    takes = what_it_takes.run_study(workers=workers, progress=progress)
+    what_it_takes.write_figure(takes, out_dir / "what_it_takes.png")
+    info_figures.append("what_it_takes.png")
     t_fig = time.perf_counter() - started - t_sim
     timing = {"simulation_s": t_sim, "figures_s": t_fig,
               "total_s": time.perf_counter() - started,
               "workers": workers or os.cpu_count() or 1}
     md = render_markdown(run, figures, timing)
     md = linear_study.add_to_report(md, linear, "rao_with_vs_without.png")
+    md = what_it_takes.add_to_report(md, takes, "what_it_takes.png")
     write_text(out_dir / "report.md", md)
     write_text(out_dir / "report.html",
                markdown_to_html(md, out_dir, TITLE))
