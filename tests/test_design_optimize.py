@@ -21,17 +21,17 @@ from cditm.settings import load_run_settings
 from cditm.simulate import simulate
 
 # Known answer: under the eq. 24 law every tension stays in its band F_ks +- delta_k, and
-# delta_k / F_ks is the same for all three taglines (docs/model.md section 5), so with the
-# band saturated max_tension = F1s + delta1 and min_tension = F2s - delta2
-# = 0.27343 (F1s - delta1). Maximising min_tension with max_tension <= 60 N: F1s = 60 N,
-# delta1 = 0, min_tension = F2s(60 N) = 16.406 N.
+# delta_k / F_ks is the same for all three taglines (docs/model.md section 5): F2s = 0.27343
+# F1s. With delta1 = 0 the tensions are their F_ks exactly; any band lets tagline I rise above
+# F1s and tagline II fall below F2s. So maximising min_tension with max_tension <= 60 N gives
+# F1s = 60 N, delta1 = 0, min_tension = F2s(60 N) = 16.406 N.
 KNOWN = """
 [base]
 law = "damping"
 t_end = 8.0
 window_start = 2.0
 [base.set]
-c_damp = 20000.0
+c_damp = 2000.0
 theta1y_amp = 8.0
 
 [[variables]]
