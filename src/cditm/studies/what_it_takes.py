@@ -150,7 +150,7 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
         f"{study['n_cases']} runs in {study['wall_time_s']:.1f} s.", "",
         f"![fronts]({figure})", "",
         "Least effort reaching 76 % at 8 deg roll (smallest maximum tagline tension among the "
-        "designs run; '-' none reached it):", "",
+        "designs run):", "",
         "| Law | " + " | ".join(GEOMETRIES) + " |",
         "|---|" + "---|" * len(GEOMETRIES),
     ]
@@ -158,7 +158,7 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
         cells = []
         for g in GEOMETRIES:
             p = study["least"][(g, law)]
-            cells.append("-" if p is None else
+            cells.append("not reached" if p is None else
                          f"{p['max_tension']:.1f} N ({_pct(p['reduction'])}, B = "
                          f"{p['budget']:g} N, {GAINS[law][0]} {p['gain']:g})")
         lines.append(f"| `{law}` | " + " | ".join(cells) + " |")
