@@ -300,18 +300,34 @@ def assemble_result(run: PreparedRun, traj: Trajectory, solver: dict[str, Any],
     return result
 
 
+def _real(name: str, value: Any, unit: str, what: str) -> float:
+    """``value`` as a float if it is a finite real number (any ``numbers.Real`` but bool:
+    ``np.float32``, ``np.int64``, ``Fraction`` ...); otherwise a one-line ConfigError."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ConfigError(f"{name}={value!r} {unit} is not a real number; allowed: a finite "
+                          f"number {what}")
+    try:
+        return float(value)
+    except (OverflowError, ValueError):
+        return math.inf
+
+
+def _shown(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def check_positive(name: str, value: Any, unit: str) -> float:
     """``value`` as a float, if a finite real number > 0; one-line error otherwise."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) \
-            or not (math.isfinite(float(value)) and float(value) > 0):
-        raise ConfigError(f"{name}={value!r} {unit} must be finite and > 0")
-    return float(value)
+    number = _real(name, value, unit, "> 0")
+    if not (math.isfinite(number) and number > 0):
+        raise ConfigError(f"{name}={_shown(value)} {unit} must be finite and > 0")
+    return number
 
 
 def check_nonnegative(name: str, value: Any, unit: str) -> float:
     """``value`` as a float, if a finite real number >= 0; one-line error otherwise."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) \
-            or not (math.isfinite(float(value)) and float(value) >= 0):
-        raise ConfigError(f"{name}={value!r} {unit} must be finite and >= 0")
-    return float(value)
-
+    number = _real(name, value, unit, ">= 0")
+    if not (math.isfinite(number) and number >= 0):
+        raise ConfigError(f"{name}={_shown(value)} {unit} must be finite and >= 0")
+    return number

@@ -7,7 +7,7 @@ import math
 import sys
 from typing import Any
 
-from cditm.cli.common import add_config_options, load_config, print_json
+from cditm.cli.common import add_config_options, command_help, load_config, print_json
 from cditm.laws import law_names
 
 DEFAULT_PERIODS = "2:20:0.5"
@@ -16,7 +16,12 @@ DEFAULT_PERIODS = "2:20:0.5"
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
     p = sub.add_parser("modes", help="natural periods and damping ratios of the swing modes, "
-                                     "with the law and as a free pendulum")
+                                     "with the law and as a free pendulum", **command_help([
+        "cditm modes",
+        "cditm modes --law none --json",
+        "cditm modes --amplitude 8 --input roll --period 6",
+        "cditm modes --mechanism rbts --law constant",
+    ], "none (prints a table, or JSON with --json)."))
     add_config_options(p)
     p.add_argument("--law", choices=law_names(), default="damping",
                    help="tension law (default damping)")
@@ -29,7 +34,13 @@ def register(sub: Any) -> None:
                    help="period of --amplitude [s] (default the config's, 6)")
 
     p = sub.add_parser("rao", help="response amplitude operators per degree of roll or pitch, "
-                                   "or the spectral response in a sea state")
+                                   "or the spectral response in a sea state", **command_help([
+        "cditm rao --periods 2:20:0.5 --plot rao.png",
+        "cditm rao --input pitch --periods 2,4,6,10 --json",
+        "cditm rao --amplitude 8 --periods 6 --outputs psi_i",
+        "cditm rao --sea-state 4 --froude-scale 30 --seed 1 --seeds 20",
+    ], "--out FILE.csv or FILE.nc (the RAO table, repeatable) and --plot FILE.png (a Bode-style "
+       "figure); each written atomically."))
     add_config_options(p)
     p.add_argument("--law", choices=law_names(), default="damping",
                    help="tension law (default damping)")

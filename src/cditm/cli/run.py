@@ -11,6 +11,8 @@ from cditm import __version__
 from cditm.cli.common import (
     EXIT_STOPPED,
     add_config_options,
+    command_help,
+    input_files,
     load_config,
     num,
     print_json,
@@ -26,13 +28,30 @@ from cditm.statics import solve_statics
 
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
-    p = sub.add_parser("params", help="list every parameter with value, unit and meaning")
+    p = sub.add_parser("params", help="list every parameter with value, unit and meaning",
+                       **command_help([
+                           "cditm params",
+                           "cditm params --set theta1y_amp=8 --json",
+                           "cditm params --config examples/table1.toml",
+                       ], "none; prints the table (or JSON) to standard output."))
     add_config_options(p)
 
-    p = sub.add_parser("statics", help="static pre-tensions, thresholds and hoist tension")
+    p = sub.add_parser("statics", help="static pre-tensions, thresholds and hoist tension",
+                       **command_help([
+                           "cditm statics",
+                           "cditm statics --set F1s=25 --set beta1=60 --json",
+                       ], "none; prints the equilibrium (or JSON) to standard output."))
     add_config_options(p)
 
-    p = sub.add_parser("simulate", help="simulate the crane with CDITM")
+    p = sub.add_parser("simulate", help="simulate the crane with CDITM", **command_help([
+        "cditm simulate --plot swing.png",
+        "cditm simulate --law damping --set theta1y_amp=8 --t-end 60 --out run.nc --out run.csv",
+        "cditm simulate --config examples/table1.toml --json",
+        "cditm simulate --sea-state 4 --seed 1 --froude-scale 30 --t-end 20",
+    ], "--out FILE.nc or FILE.csv (the time series, repeatable) and --plot FILE.png/.pdf/.svg; "
+       "each written atomically, every path checked before the run starts.",
+        stopped="the run stopped early (non-finite state, out-of-plane swing limit): the "
+                "message says when and why; the files hold the samples up to the stop"))
     add_config_options(p)
     p.add_argument("--law", choices=law_names(), help="tension law (default damping)")
     p.add_argument("--t-end", type=float, metavar="S", help="duration [s] (default 30)")
@@ -44,9 +63,14 @@ def register(sub: Any) -> None:
     p.add_argument("--out", action="append", default=[], metavar="FILE",
                    help="write the time series (.nc or .csv; repeatable)")
     p.add_argument("--plot", metavar="FILE.png", help="figure of swing and tensions")
+    p.add_argument("--animate", action="append", default=[], metavar="FILE",
+                   help="animation of the run (.gif, .mp4, .html, .pvd; repeatable; the "
+                        "options of 'cditm animate' with their defaults)")
     add_sea_options(p)
 
-    p = sub.add_parser("seastates", help="the WMO sea-state code table (Hs, Tp)")
+    p = sub.add_parser("seastates", help="the WMO sea-state code table (Hs, Tp)",
+                       **command_help(["cditm seastates", "cditm seastates --json"],
+                                      "none; prints the table (or JSON) to standard output."))
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
 
 
@@ -147,7 +171,7 @@ def _format_summary(s: dict[str, Any], t_end: float) -> str:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     from cditm.netcdf3 import copy_file
-    from cditm.output import check_output_path, write_dataset
+    from cditm.output import check_distinct, check_output_path, write_dataset
     from cditm.stream import simulate_for_outputs
 
     config = load_config(args)
@@ -160,6 +184,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from cditm.plotting import check_figure_path
 
         check_figure_path(args.plot)
+    check_distinct([*(("--out", p) for p in outs), *([("--plot", args.plot)] if args.plot
+                                                       else [])], input_files(args))
+    if args.animate:
+        from cditm.viz.animate import check_animation_path
+
+        for path in args.animate:
+            check_animation_path(path, "--animate")
     excitation = excitation_from_args(args)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -181,6 +212,12 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from cditm.plotting import plot_swing
 
         plot_swing(result, args.plot)
+    if args.animate:
+        from cditm.cli.viz import write_animations
+        from cditm.viz.animate import AnimationOptions
+        from cditm.viz.scene import scene_from_result
+
+        write_animations(scene_from_result(result), args.animate, AnimationOptions())
     summary = result.summary()
     if args.json:
         print_json(summary)

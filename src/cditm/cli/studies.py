@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from typing import Any
 
 from cditm.cli.common import (
+    EXIT_INTERRUPTED,
     EXIT_STOPPED,
     add_batch_options,
     add_config_options,
     add_mechanism_option,
+    command_help,
+    input_files,
     load_config,
     print_json,
 )
@@ -21,7 +25,20 @@ from cditm.settings import load_run_settings
 
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
-    p = sub.add_parser("sweep", help="sweep parameters: per-case metrics (CSV, NetCDF), figures")
+    p = sub.add_parser(
+        "sweep", help="sweep parameters: per-case metrics (CSV, NetCDF), figures",
+        **command_help([
+            "cditm sweep F1s=25:54:1 delta1=11,24 --laws none,damping --out-dir sweep",
+            "cditm sweep theta1y_amp=4:8:1 --t-end 12 --no-plot --json --out-dir sweep",
+            "cditm sweep L_PD=0.6:1.8:0.3 --workers 2 --progress --out-dir sweep",
+        ], "DIR/sweep.csv and DIR/sweep.nc (one row per case), DIR/sweep_NAME.png per swept "
+           "parameter (unless --no-plot), moved into DIR together once all are written. An "
+           "interrupted sweep writes only "
+           "DIR/sweep.partial.csv and DIR/sweep.partial.nc (the cases that finished) and "
+           "leaves the files of a complete sweep as they were. At most 1,000,000 cases.",
+            stopped="a case stopped early or failed (its row says why in 'message')",
+            interrupted="interrupted (Ctrl-C): the finished cases are in sweep.partial.*; "
+                        "nothing else is replaced"))
     p.add_argument("specs", nargs="*", metavar="NAME=VALUES",
                    help="v1,v2,... or start:stop:step (inclusive); several give a grid; "
                         "also the sea's seed, hs, tp, heading")
@@ -41,12 +58,30 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="print the metrics as JSON")
     add_sea_options(p)
 
-    p = sub.add_parser("paper", help="reproduce the paper's Sections IV-V: figures and report")
+    p = sub.add_parser(
+        "paper", help="reproduce the paper's Sections IV-V: figures and report",
+        **command_help([
+            "cditm paper --out report",
+            "cditm paper --out report --workers 2 --json",
+        ], "DIR/report.md, DIR/report.html (standalone, figures embedded) and one PNG per study "
+           "and comparison. They are moved into DIR only once all are written: an interrupted "
+           "or failed run leaves an earlier report as it was.",
+            interrupted="interrupted (Ctrl-C): no report is written; an earlier one is kept"))
     p.add_argument("--out", default="report", metavar="DIR", help="output folder (./report)")
     p.add_argument("--workers", type=int, metavar="N", help="worker threads (default: cores)")
     p.add_argument("--json", action="store_true", help="print the verdicts as JSON")
 
-    p = sub.add_parser("compare", help="one scenario across laws: with vs without CDITM")
+    p = sub.add_parser(
+        "compare", help="one scenario across laws: with vs without CDITM",
+        **command_help([
+            "cditm compare --laws none,constant,damping --set theta1y_amp=8 --plot c.png "
+            "--plot-reduction r.png",
+            "cditm compare --laws none,damping --t-end 12 --json",
+            "cditm compare --sea-state 4 --seed 1 --froude-scale 30 --laws none,damping",
+        ], "--plot FILE.png (overlaid swing) and --plot-reduction FILE.png (reduction bars), "
+           "if given; none otherwise.",
+            stopped="a law's run stopped early: it is marked, a warning says when and why, "
+                    "and no reduction is computed from it"))
     add_config_options(p)
     p.add_argument("--laws", default=None, metavar="A,B,...",
                    help="tension laws (default none,constant,damping; none is the baseline)")
@@ -60,7 +95,17 @@ def register(sub: Any) -> None:
     p.add_argument("--plot-reduction", metavar="FILE.png", help="reduction bar figure")
     add_sea_options(p)
 
-    p = sub.add_parser("validate", help="a rig measurement against the simulation")
+    p = sub.add_parser(
+        "validate", help="a rig measurement against the simulation",
+        **command_help([
+            "cditm validate --measured examples/synthetic_rig_roll8.csv --set theta1y_amp=8 "
+            "--plot v.png",
+            "cditm validate --measured examples/synthetic_rig_roll8.csv --set theta1y_amp=8 "
+            "--json",
+        ], "--plot FILE.png (measured and simulated overlaid), if given; none otherwise. The "
+           "simulation runs from 0 to the record's last time.",
+            stopped="the simulation stopped before the record's end: the comparison covers "
+                    "only the time before the stop"))
     add_config_options(p)
     p.add_argument("--measured", required=True, metavar="FILE.csv",
                    help="columns t [s], psi_i [deg]; optional psi_o, T1, T2, T3")
@@ -86,11 +131,20 @@ def _laws_list(text: str) -> list[str]:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    from cditm.batch import STATUS_NOT_RUN
     from cditm.config import parse_assignment
     from cditm.errors import ConfigError
+    from cditm.output import check_distinct
     from cditm.sea.settings import build_excitation, default_window_start
     from cditm.sea.sweep import split_specs
-    from cditm.studies.sweep import parse_sweep, prepare_out_dir, run_sweep, write_sweep
+    from cditm.studies.sweep import (
+        grid_size,
+        parse_sweep,
+        prepare_out_dir,
+        run_sweep,
+        sweep_files,
+        write_sweep,
+    )
 
     specs, sea_values = split_specs(args.specs)
     values = parse_sweep(specs) if specs or not sea_values else {}
@@ -108,19 +162,37 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     twice = [n for n in sea_values if getattr(args, n, None) is not None]
     if twice:
         raise ConfigError(f"{twice[0]} is both swept and given with --{twice[0]}; give one")
+    grid_size({**values, **sea_values}, laws)
+    if args.scheduler is not None:
+        from cditm.scheduler import check_scheduler_address
+
+        check_scheduler_address(args.scheduler)
     excitation = None if sea_values else build_excitation(sea)
     out_dir = prepare_out_dir(args.out_dir)
+    swept = [*values, *sea_values]
+    complete_files = sweep_files(out_dir, swept)
+    check_distinct([("--out-dir", p) for p in
+                    [*complete_files, *sweep_files(out_dir, swept, partial=True)]],
+                   input_files(args))
     ds = run_sweep(values, config, laws=laws, law=run.law, t_end=run.t_end,
                    workers=args.workers, client=args.scheduler, progress=args.progress,
                    window_start=default_window_start(excitation, run.window_start, run.t_end),
                    sample_dt=run.sample_dt, dt=run.dt, method=run.method,
                    excitation=excitation, sea_values=sea_values, sea=sea)
     values = {**values, **sea_values}
-    header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
-                                      plot=not args.no_plot)
     status = ds["status"].values
+    interrupted = bool(ds.attrs.get("interrupted"))
+    not_run = int((status == STATUS_NOT_RUN).sum())
+    kept = f"{', '.join(p.name for p in complete_files)} in {out_dir} were left as they were"
+    if interrupted and not_run == status.size:
+        print(f"cditm: warning: interrupted before any case finished: nothing written; {kept}",
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
+    header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
+                                      plot=not args.no_plot, partial=interrupted)
     if args.json:
-        print_json({"header": header, "rows": rows, "files": files})
+        print_json({"header": header, "rows": rows, "files": files,
+                    "interrupted": interrupted})
     else:
         print(f"cditm sweep: {len(rows)} cases ({', '.join(values)}), law(s) "
               f"{ds.attrs['laws']}, {run.t_end:g} s each, {ds.attrs['wall_time_s']:.2f} s wall")
@@ -130,11 +202,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         for r in rows:
             print("  ".join(f"{_cell(r[header.index(c)]):>12}" for c in cols))
         print(f"wrote {', '.join(files)}")
-    if ds.attrs.get("interrupted"):
-        not_run = int((status == -2).sum())
-        print(f"cditm: warning: interrupted: {not_run} of {status.size} case(s) not run; the "
-              f"files hold the {status.size - not_run} that finished", file=sys.stderr)
-        return EXIT_STOPPED
+    if interrupted:
+        print(f"cditm: warning: interrupted: {not_run} of {status.size} case(s) not run; "
+              f"{' and '.join(files)} hold the {status.size - not_run} that finished "
+              f"(status -2: not run); {kept}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     bad = int((status != 0).sum())
     if bad:
         print(f"cditm: warning: {bad} case(s) did not finish; see 'message'", file=sys.stderr)
@@ -154,7 +226,12 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
     prepare_out_dir(args.out, "--out")
     started = time.perf_counter()
-    run, info = write_paper_report(args.out, workers=args.workers)
+    try:
+        run, info = write_paper_report(args.out, workers=args.workers)
+    except KeyboardInterrupt:
+        print(f"cditm: warning: interrupted before the report was complete; {args.out} was "
+              "left as it was", file=sys.stderr)
+        raise
     verdicts = run.verdicts()
     if args.json:
         print_json({"verdicts": verdicts, "stats": run.stats, **info})
@@ -182,19 +259,22 @@ def _mechanisms_list(text: str) -> dict[str, Any]:
 
 def cmd_compare(args: argparse.Namespace) -> int:
     from cditm.errors import ConfigError
+    from cditm.output import check_distinct
+    from cditm.sea.settings import default_window_start
     from cditm.studies.compare import compare, compare_mechanisms
 
     config = load_config(args)
     run = load_run_settings(args.config).updated(t_end=args.t_end, law=args.law)
     if args.mechanisms and args.laws:
         raise ConfigError("give either --laws or --mechanisms, not both")
+    figures = []
     for opt in ("plot", "plot_reduction"):
         if getattr(args, opt):
             from cditm.plotting import check_figure_path
 
-            check_figure_path(getattr(args, opt), f"--{opt.replace('_', '-')}")
-    from cditm.sea.settings import default_window_start
-
+            option = f"--{opt.replace('_', '-')}"
+            figures.append((option, check_figure_path(getattr(args, opt), option)))
+    check_distinct(figures, input_files(args))
     excitation = excitation_from_args(args)
     window_start = default_window_start(excitation, run.window_start, run.t_end)
     if args.mechanisms:
@@ -212,24 +292,54 @@ def cmd_compare(args: argparse.Namespace) -> int:
     if args.plot_reduction:
         from cditm.plotting_studies import plot_reduction
 
-        plot_reduction(rows, args.plot_reduction, "reduction = 1 - with/without (law none)")
+        bars = [{k: math.nan if v is None else v for k, v in row.items()
+                 if k not in ("status", "message")} for row in rows]
+        plot_reduction(bars, args.plot_reduction, "reduction = 1 - with/without (law none)")
+    stopped = comp.stopped()
+    runs = {law: {"status": "stopped" if law in stopped else "finished",
+                  "message": comp.messages.get(law, "finished")} for law in comp.metrics}
     if args.json:
-        print_json({"metrics": comp.metrics, "reduction": rows, "window_s": list(comp.window)})
-        return 0
-    print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame psi_i "
-          "[deg]; last column: the inertial range")
-    print(f"{'case':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
-    for law, m in comp.metrics.items():
-        print(f"{law:<10}{m['psi_i_max']:9.3f}{m['psi_i_min']:9.3f}{m['psi_i_range']:9.3f}"
-              f"{m['psi_i_rms']:9.3f}{m['psi_i_inertial_range']:16.3f}")
-    print("reduction vs none (1 - with/without):")
-    for row in rows:
-        print(f"  {row['law']:<10}" + "  ".join(f"{k} {100 * v:6.1f} %" for k, v in row.items()
-                                                if k != "law"))
-    return 0
+        print_json({"metrics": comp.metrics, "runs": runs, "reduction": rows,
+                    "window_s": list(comp.window)})
+    else:
+        print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame "
+              "psi_i [deg]; last column: the inertial range")
+        print(f"{'case':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
+        for law, m in comp.metrics.items():
+            mark = f"  STOPPED: {stopped[law]}" if law in stopped else ""
+            print(f"{law:<10}{m['psi_i_max']:9.3f}{m['psi_i_min']:9.3f}{m['psi_i_range']:9.3f}"
+                  f"{m['psi_i_rms']:9.3f}{m['psi_i_inertial_range']:16.3f}{mark}")
+        print("reduction vs none (1 - with/without):")
+        for row in rows:
+            if row["status"] != "finished":
+                print(f"  {row['law']:<10}stopped: no reduction ({row['message']})")
+                continue
+            print(f"  {row['law']:<10}" + "  ".join(
+                f"{k} {100 * v:6.1f} %" for k, v in row.items()
+                if k not in ("law", "status", "message")))
+    for law, message in stopped.items():
+        print(f"cditm: warning: law {law}: simulation {message}; its metrics cover only the "
+              "time before the stop and no reduction is computed from it", file=sys.stderr)
+    return EXIT_STOPPED if stopped else 0
+
+
+def _record_duration(path: str, t: Any, sample_dt: float) -> float:
+    """The simulated time for a measured record ending at ``t[-1]``: from 0 to its end,
+    rounded up to a whole output interval (the record's own times need not be on that grid).
+    """
+    from cditm.errors import ConfigError
+
+    end = float(t[-1])
+    if not (math.isfinite(end) and end > 0):
+        raise ConfigError(f"--measured {path}: the record ends at t={end:g} s; the simulation "
+                          "starts at t=0 s, so the record needs times after 0 s")
+    steps = math.ceil(end / sample_dt - 1e-9)
+    return round(steps * sample_dt, 9)
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    from cditm.errors import ConfigError
+    from cditm.output import check_distinct
     from cditm.simulate import simulate
     from cditm.studies.rigdata import read_measured_csv
     from cditm.studies.validate import validate
@@ -239,11 +349,20 @@ def cmd_validate(args: argparse.Namespace) -> int:
         from cditm.plotting import check_figure_path
 
         check_figure_path(args.plot)
+        check_distinct([("--plot", args.plot)], input_files(args))
     measured = read_measured_csv(args.measured)
     run = load_run_settings(args.config).updated(law=args.law, window_start=args.window_start)
-    t_end = float(measured["t"][-1])
-    result = simulate(config, law=run.law, t_end=t_end, window_start=run.window_start
-                      if run.window_start is None or run.window_start <= t_end else t_end)
+    t_end = _record_duration(args.measured, measured["t"], run.sample_dt)
+    try:
+        result = simulate(config, law=run.law, t_end=t_end, sample_dt=run.sample_dt,
+                          window_start=run.window_start if run.window_start is None
+                          or run.window_start <= t_end else t_end)
+    except ConfigError as exc:
+        if not str(exc).startswith("t_end="):
+            raise
+        raise ConfigError(f"--measured {args.measured}: the record ends at "
+                          f"t={float(measured['t'][-1]):g} s, so the simulation would run "
+                          f"{t_end:g} s: {exc}") from None
     out = validate(measured, result)
     if args.plot:
         from cditm.plotting_studies import plot_validation
@@ -252,8 +371,9 @@ def cmd_validate(args: argparse.Namespace) -> int:
         plot_validation(measured["t"], measured["psi_i"], result.t, result["psi_i"], args.plot,
                         lag, f"cditm validate: {args.measured}")
     if args.json:
-        print_json({"measured": args.measured, "law": run.law, **out})
-        return 0
+        print_json({"measured": args.measured, "law": run.law, "status": result.summary()[
+            "status"], "message": result.message, **out})
+        return _stopped_exit(result)
     w0, w1 = out["window_s"]
     print(f"cditm validate: {args.measured} against law {run.law}, window {w0:g}-{w1:g} s")
     print(f"{'signal':<8}{'mean |dev|':>12}{'/ range':>9}{'RMS err':>10}{'lag [s]':>9}"
@@ -262,7 +382,16 @@ def cmd_validate(args: argparse.Namespace) -> int:
         print(f"{name:<8}{m['mean_abs_deviation']:12.4f}{100 * m['ratio_to_measured_range']:8.1f}%"
               f"{m['rms_error']:10.4f}{m['lag_s']:9.3f}{m['mean_abs_deviation_lag_removed']:19.4f}")
     print("paper (Section V): 1.72 deg / 24.2 % at 8 deg roll, 0.32 deg / 10.9 % at 4 deg roll")
-    return 0
+    return _stopped_exit(result)
+
+
+def _stopped_exit(result: Any) -> int:
+    """0, or 3 with a warning when the simulation stopped before the record's end."""
+    if result.success:
+        return 0
+    print(f"cditm: warning: simulation {result.message}; the comparison covers only the time "
+          "before the stop", file=sys.stderr)
+    return EXIT_STOPPED
 
 
 COMMANDS = {"sweep": cmd_sweep, "paper": cmd_paper, "compare": cmd_compare,

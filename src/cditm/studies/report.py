@@ -423,37 +423,42 @@ def markdown_to_html(md: str, folder: Path, title: str) -> str:
 def write_paper_report(out_dir: str | Path, workers: int | None = None,
                        progress: bool | None = None,
                        sea_factory: Any = None) -> tuple[P.PaperRun, dict[str, Any]]:
-    """Run the paper's studies and write figures, ``report.md`` and ``report.html``."""
+    """Run the paper's studies and write figures, ``report.md`` and ``report.html``.
+
+    Nothing in ``out_dir`` changes until every file is written: they go to a staging folder
+    inside it first and are then moved into place, so an error or Ctrl-C (during the 359 runs
+    or while writing) leaves an earlier report as it was.
+    """
     import os
 
-    from cditm.output import write_text
+    from cditm.output import atomic_folder_files, write_text
 
     started = time.perf_counter()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     run = P.run_paper(workers=workers, progress=progress, sea_factory=sea_factory)
     t_sim = time.perf_counter() - started
-    figures = write_figures(run, out_dir)
-    from cditm.studies import linear_study  # the linear analysis' section (issue 11)
+    # the linear analysis' section (issue 11); peak reduction against tension (issue 12)
+    from cditm.studies import linear_study, what_it_takes
 
-    linear = linear_study.run_linear_study()  # counted with the figures in the timing
-    linear_study.write_figure(linear, out_dir / "rao_with_vs_without.png")
-    info_figures = ["rao_with_vs_without.png"]
-    from cditm.studies import what_it_takes  # peak reduction against tension (issue 12)
-
-    takes = what_it_takes.run_study(workers=workers, progress=progress)
-    what_it_takes.write_figure(takes, out_dir / "what_it_takes.png")
-    info_figures.append("what_it_takes.png")
-    t_fig = time.perf_counter() - started - t_sim
-    timing = {"simulation_s": t_sim, "figures_s": t_fig,
-              "total_s": time.perf_counter() - started,
-              "workers": workers or os.cpu_count() or 1}
-    md = render_markdown(run, figures, timing)
-    md = linear_study.add_to_report(md, linear, "rao_with_vs_without.png")
-    md = what_it_takes.add_to_report(md, takes, "what_it_takes.png")
-    write_text(out_dir / "report.md", md)
-    write_text(out_dir / "report.html",
-               markdown_to_html(md, out_dir, TITLE))
+    with atomic_folder_files(out_dir) as stage:
+        figures = write_figures(run, stage)
+        linear = linear_study.run_linear_study()  # counted with the figures in the timing
+        linear_study.write_figure(linear, stage / "rao_with_vs_without.png")
+        info_figures = ["rao_with_vs_without.png"]
+        takes = what_it_takes.run_study(workers=workers, progress=progress)
+        what_it_takes.write_figure(takes, stage / "what_it_takes.png")
+        info_figures.append("what_it_takes.png")
+        t_fig = time.perf_counter() - started - t_sim
+        timing = {"simulation_s": t_sim, "figures_s": t_fig,
+                  "total_s": time.perf_counter() - started,
+                  "workers": workers or os.cpu_count() or 1}
+        md = render_markdown(run, figures, timing)
+        md = linear_study.add_to_report(md, linear, "rao_with_vs_without.png")
+        md = what_it_takes.add_to_report(md, takes, "what_it_takes.png")
+        write_text(stage / "report.md", md)
+        write_text(stage / "report.html",
+                   markdown_to_html(md, stage, TITLE))
     info = {"out_dir": str(out_dir), "figures": sorted([*figures.values(), *info_figures]),
             **timing,
             "report": [str(out_dir / "report.md"), str(out_dir / "report.html")]}
