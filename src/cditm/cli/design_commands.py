@@ -8,13 +8,24 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cditm.cli.common import EXIT_STOPPED, print_json
+from cditm.cli.common import EXIT_STOPPED, add_config_options, command_help, print_json
 
 
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
     p = sub.add_parser("optimize", help="search design variables for objectives under "
-                                        "constraints (differential evolution, NSGA-II)")
+                                        "constraints (differential evolution, NSGA-II)",
+                       **command_help(
+                           ["cditm optimize examples/optimize_76.toml --out-dir opt76",
+                            "cditm optimize examples/optimize_76.toml --out-dir opt76 --resume "
+                            "--json"],
+                           "DIR/best.toml (the best design with its [run] section), "
+                           "DIR/pareto/point_NNN.toml (NSGA-II), DIR/pareto.png, "
+                           "DIR/result.json and DIR/state.npz (the saved generations), each "
+                           "written atomically",
+                           stopped="no feasible design was found (the closest is named)",
+                           interrupted="interrupted (Ctrl-C); the finished generations stay "
+                                       "in DIR/state.npz: continue with --resume"))
     p.add_argument("spec", metavar="SPEC.toml", help="the optimisation spec (cditm.design.spec)")
     p.add_argument("--out-dir", default="optimize", metavar="DIR",
                    help="folder of best.toml, pareto/, pareto.png, result.json and the saved "
@@ -28,8 +39,14 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="print the result as JSON")
 
     p = sub.add_parser("calibrate", help="fit model parameters to a measured record (least "
-                                         "squares, confidence intervals)")
-    from cditm.cli.common import add_config_options
+                                         "squares, confidence intervals)",
+                       **command_help(
+                           ["cditm calibrate --measured examples/synthetic_rig_roll8.csv --set "
+                            "theta1y_amp=8 --fit lag,c_damp",
+                            "cditm calibrate --measured examples/synthetic_rig_roll8.csv --set "
+                            "theta1y_amp=8 --fit lag --out fit.toml --json"],
+                           "with --out, the calibrated configuration as TOML (atomically); "
+                           "nothing otherwise"))
 
     add_config_options(p)
     p.add_argument("--measured", required=True, metavar="FILE.csv",
