@@ -121,14 +121,15 @@ class Replay:
             if self.state_path is not None:
                 self.archive.save(self.state_path)
         if self.bar is not None:
-            self.bar.update(1)
-            best = best_index(self.archive, self.evaluator)
+            best = best_index(self.archive, self.evaluator) \
+                if len(self.evaluator.spec.objectives) == 1 else None
             if best is not None:
                 b, i = best
                 obj = self.archive.batches[b].objectives[i]
-                self.bar.set_postfix_str(", ".join(f"{o.metric} {v:.4g}" for o, v in
-                                                   zip(self.evaluator.spec.objectives, obj,
-                                                       strict=True)))
+                self.bar.set_postfix_str("best " + ", ".join(
+                    f"{o.metric} {v:.4g}" for o, v in
+                    zip(self.evaluator.spec.objectives, obj, strict=True)), refresh=False)
+            self.bar.update(1)
         return batch
 
 
