@@ -178,11 +178,17 @@ def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypat
     monkeypatch.setattr(linear_study, "write_figure",
                         lambda linear, path: path.write_bytes(b"\x89PNG rao"))
     monkeypatch.setattr(linear_study, "add_to_report", lambda md, linear, figure: md)
+    from cditm.studies import what_it_takes  # likewise
+
+    monkeypatch.setattr(what_it_takes, "run_study", lambda **kwargs: None)
+    monkeypatch.setattr(what_it_takes, "write_figure",
+                        lambda study, path: path.write_bytes(b"\x89PNG takes"))
+    monkeypatch.setattr(what_it_takes, "add_to_report", lambda md, study, figure: md)
     (old_report / "report.md").chmod(0o600)
     _, info = report.write_paper_report(old_report)
     after = snapshot(old_report)
     assert sorted(after) == ["fig4_theta1y_amp.png", "rao_with_vs_without.png", "report.html",
-                             "report.md"]
+                             "report.md", "what_it_takes.png"]
     assert after["report.md"] == b"# new\n\n![fig](fig4_theta1y_amp.png)\n"
     assert after["fig4_theta1y_amp.png"] == b"\x89PNG new figure"
     assert b"data:image/png;base64," in after["report.html"]
