@@ -178,6 +178,29 @@ PARAMS: tuple[ParamSpec, ...] = (
     _pos("winch_tau_max", 5.0, "N m", "winch",
          "winch torque limit (assumed: 100 N line pull at r = 0.05 m, 2x the 51 N band top)",
          hi=1e8),
+    # the dead-band valve's switching (law winch-deadband; docs/model.md section 5)
+    ParamSpec("winch_valve_time", 0.01, "s", "winch",
+              "dead-band valve opening/closing time constant (assumed: a small proportional "
+              "valve)", lo=1e-5, hi=10.0),
+    ParamSpec("winch_valve_margin", 1.5, "N", "winch",
+              "dead-band valve set point inside the band edge (pressure switch set point)",
+              lo=0.0, hi=FORCE_MAX),
+    ParamSpec("winch_valve_hyst", 0.3, "N", "winch",
+              "dead-band valve switch hysteresis (assumed: a pressure switch's few %)", lo=0.0,
+              hi=FORCE_MAX),
+    # active tension laws (not in the paper; cditm.laws.velocity, cditm.laws.lqr)
+    ParamSpec("vf_gain", 2000.0, "N s/m", "control",
+              "velocity feedback gain on the measured swing velocity (laws velocity-*)", lo=0.0,
+              hi=1e6),
+    _pos("sensor_bw", 30.0, "rad/s", "control",
+         "swing sensor bandwidth of the active laws (assumed: a 5-Hz IMU / encoder filter)",
+         hi=1e4),
+    ParamSpec("lqr_swing", 2.0, "deg", "control",
+              "LQR weight: the swing one would accept (Bryson's rule; laws lqr-*)", lo=1e-3,
+              hi=90.0),
+    ParamSpec("lqr_tension", 10.0, "N", "control",
+              "LQR weight: the tension change one would spend (Bryson's rule; laws lqr-*)",
+              lo=1e-3, hi=FORCE_MAX),
     # regular ship motion (Table 1: theta1y = 6 sin(pi t / 3))
     ParamSpec("theta1x_amp", 0.0, "deg", "ship", "ship pitch amplitude (about x1)",
               lo=-45.0, hi=45.0),
@@ -241,6 +264,13 @@ class Config:
     winch_tension_bw: float = 15.0
     winch_v_max: float = 0.5
     winch_tau_max: float = 5.0
+    winch_valve_time: float = 0.01
+    winch_valve_margin: float = 1.5
+    winch_valve_hyst: float = 0.3
+    vf_gain: float = 2000.0
+    sensor_bw: float = 30.0
+    lqr_swing: float = 2.0
+    lqr_tension: float = 10.0
     theta1x_amp: float = 0.0
     theta1y_amp: float = 6.0
     period: float = 6.0

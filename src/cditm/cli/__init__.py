@@ -1,12 +1,14 @@
 """Command line: ``cditm params | statics | simulate | seastates | size | sweep | paper |
-compare | validate | animate | geometry | explore``. Only wires the library together.
+compare | validate | animate | geometry | explore | optimize | calibrate``. Only wires the
+library together.
 
 Every error the program raises on purpose is printed as one line, ``cditm: error: ...``, with
 exit code 2; a simulation that stops early exits with 3 after writing what it computed; Ctrl-C
 exits with 130 and SIGTERM with 143, after removing any partial file. Each
 module of this package adds its sub-commands (``register``) and maps them to functions
 (``COMMANDS``): :mod:`~cditm.cli.run` (one configuration), :mod:`~cditm.cli.design` (sizing),
-:mod:`~cditm.cli.studies` (sweeps, the paper, comparisons, validation).
+:mod:`~cditm.cli.studies` (sweeps, the paper, comparisons, validation),
+:mod:`~cditm.cli.design_commands` (optimisation, calibration).
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ import threading
 from collections.abc import Iterator, Sequence
 
 from cditm import __version__
-from cditm.cli import design, linear, run, studies, viz
+from cditm.cli import design, design_commands, linear, run, studies, viz
 from cditm.cli.common import (
     EXIT_ERROR,
     EXIT_INTERRUPTED,
@@ -31,7 +33,7 @@ from cditm.cli.common import (
 )
 from cditm.errors import CditmError, Terminated
 
-MODULES = (run, design, studies, linear, viz)
+MODULES = (run, design, studies, linear, viz, design_commands)
 COMMANDS = {name: fn for m in MODULES for name, fn in m.COMMANDS.items()}
 
 __all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_STOPPED", "EXIT_TERMINATED",

@@ -536,7 +536,8 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     workers = workers or os.cpu_count() or 1
-    from cditm.studies import linear_study  # the linear analysis' section (issue 11)
+    # the linear analysis' section (issue 11); peak reduction against tension (issue 12)
+    from cditm.studies import linear_study, what_it_takes
 
     with atomic_folder_files(out_dir) as stage:
         pool = FigurePool(workers)  # before any thread: it may fork
@@ -547,10 +548,12 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
             t_sim = time.perf_counter() - started
             linear = linear_study.run_linear_study()  # counted with the figures
             linear_study.write_figure(linear, stage / "rao_with_vs_without.png")
+            takes = what_it_takes.run_study(workers=workers, progress=progress)
+            what_it_takes.write_figure(takes, stage / "what_it_takes.png")
             figures = pool.finish()
         finally:
             pool.close()
-        info_figures = ["rao_with_vs_without.png"]
+        info_figures = ["rao_with_vs_without.png", "what_it_takes.png"]
         t_fig = time.perf_counter() - started - t_sim
         timing = {"simulation_s": t_sim, "figures_s": t_fig,
                   "total_s": time.perf_counter() - started, "workers": workers,
@@ -559,6 +562,7 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
                   "runs": run.stats.get("runs", run.stats["cases"])}
         md = render_markdown(run, figures, timing)
         md = linear_study.add_to_report(md, linear, "rao_with_vs_without.png")
+        md = what_it_takes.add_to_report(md, takes, "what_it_takes.png")
         write_text(stage / "report.md", md)
         write_text(stage / "report.html",
                    markdown_to_html(md, stage, TITLE))
