@@ -25,7 +25,8 @@ TABLE1 = {
 DERIVED = ("F2s", "F3s", "delta2", "delta3")
 POSITIVE = ("L_PD", "L_O2D", "L_O2E", "L_EF", "L_HM", "L_MN", "m_P", "g", "F1s", "period",
             "winch_r", "winch_J", "k_tagline", "winch_speed_bw", "winch_tension_bw",
-            "winch_v_max", "winch_tau_max")
+            "winch_v_max", "winch_tau_max", "winch_valve_time", "sensor_bw", "lqr_swing",
+            "lqr_tension")
 
 # Documented allowed ranges: name -> (lo, hi, lo_open, hi_open).
 INF = math.inf
@@ -44,6 +45,10 @@ RANGES |= {
     "k_tagline": (1.0, 1e9, False, False), "winch_speed_bw": (0.0, 1e4, True, False),
     "winch_tension_bw": (0.0, 1e4, True, False), "winch_v_max": (0.0, 100.0, True, False),
     "winch_tau_max": (0.0, 1e8, True, False),
+    "winch_valve_time": (1e-5, 10.0, False, False),
+    "winch_valve_margin": (0.0, 1e9, False, False), "winch_valve_hyst": (0.0, 1e9, False, False),
+    "vf_gain": (0.0, 1e6, False, False), "sensor_bw": (0.0, 1e4, True, False),
+    "lqr_swing": (1e-3, 90.0, False, False), "lqr_tension": (1e-3, 1e9, False, False),
 }
 RANGES |= {
     "beta1": (0.0, 180.0, False, True), "beta2": (-90.0, 90.0, False, False),
@@ -57,7 +62,9 @@ SECTION_OF = {
     "m_P": "payload", "g": "payload",
     **{n: "tension" for n in ("F1s", "F2s", "F3s", "delta1", "delta2", "delta3", "c_damp")},
     **{n: "winch" for n in ("winch_r", "winch_J", "winch_c", "k_tagline", "winch_speed_bw",
-                            "winch_tension_bw", "winch_v_max", "winch_tau_max")},
+                            "winch_tension_bw", "winch_v_max", "winch_tau_max",
+                            "winch_valve_time", "winch_valve_margin", "winch_valve_hyst")},
+    **{n: "control" for n in ("vf_gain", "sensor_bw", "lqr_swing", "lqr_tension")},
     **{n: "ship" for n in ("theta1x_amp", "theta1y_amp", "period")},
     **{n: "initial" for n in ("psi_i0", "psi_o0", "dpsi_i0", "dpsi_o0")},
 }
@@ -349,7 +356,7 @@ def test_valid_configs_round_trip(values):
 @given(values=VALID_VALUES)
 def test_valid_configs_round_trip_through_toml(values, tmp_path_factory):
     lines = []
-    for section in ("geometry", "payload", "tension", "winch", "ship", "initial"):
+    for section in ("geometry", "payload", "tension", "winch", "control", "ship", "initial"):
         lines.append(f"[{section}]")
         for name, value in values.items():
             if SECTION_OF[name] == section:
