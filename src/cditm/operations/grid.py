@@ -1,0 +1,326 @@
+"""The operability grid: cells (Hs, Tp, heading, law, mechanism), their cases (one per seed),
+and the hash of the specification a results store belongs to.
+
+Every cell is a short-term sea state (full scale: Hs [m], Tp [s], heading [deg]) met by one
+tension law on one tagline mechanism. Each of its ``seeds`` cases is a lift of ``duration``
+seconds (simulation time: the rig's, i.e. model scale under a Froude scale) after the
+start-up ramp, in an independent realisation of the sea: seed ``seed0 + k`` for the ``k``-th
+case of every cell, so the cases with and without CDITM meet the same waves (common random
+numbers: their difference is not blurred by the sea's randomness). The law ``none`` has no
+taglines, so it gets one cell per sea state whatever the mechanisms (mechanism ``-``).
+
+All cases run for the same time: the longest start-up (ramp, at least one peak period) of
+the grid plus ``duration``, evaluated over the last ``duration`` seconds.
+
+The :meth:`OperabilitySpec.digest` is a SHA-256 of everything that decides a case's numbers
+(grid, seeds, durations, model configuration, mechanisms, sea settings, the RAO file's
+bytes), not of the criteria: a store can be re-judged against other limits without running
+anything again.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import numbers
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cditm.config import Config
+from cditm.errors import ConfigError
+from cditm.laws import law_names
+from cditm.mechanism import Mechanism
+
+STORE_FORMAT = 1
+NO_MECHANISM = "-"  # the law "none" runs without taglines
+WINCH_LAWS = ("winch", "winch-deadband", "winch-tracking")
+
+
+def _values(name: str, unit: str, values: Sequence[Any], positive: bool) -> tuple[float, ...]:
+    if isinstance(values, (str, bytes)) or len(values) == 0:
+        raise ConfigError(f"--{name}: the grid is empty; give at least one value"
+                          + (f" [{unit}]" if unit else ""))
+    out = []
+    for v in values:
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) \
+                or (positive and not v > 0):
+            bound = f"> 0 {unit}" if positive else f"a finite angle in {unit}"
+            raise ConfigError(f"--{name} {v!r} is out of range; allowed: {bound}")
+        out.append(float(v))
+    if len(set(out)) != len(out):
+        raise ConfigError(f"--{name}: a value is given twice ({', '.join(f'{v:g}' for v in out)})")
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class Cell:
+    """One sea state met by one law on one mechanism (full-scale sea)."""
+
+    hs: float
+    tp: float
+    heading: float
+    law: str
+    mechanism: str
+
+    @property
+    def variant(self) -> str:
+        """``law`` or ``law/mechanism`` (the column of the operability table)."""
+        return self.law if self.mechanism == NO_MECHANISM else f"{self.law}/{self.mechanism}"
+
+    def key(self) -> str:
+        return (f"{self.law}|{self.mechanism}|hs={self.hs!r}|tp={self.tp!r}|"
+                f"heading={self.heading!r}")
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"hs": self.hs, "tp": self.tp, "heading": self.heading, "law": self.law,
+                "mechanism": self.mechanism}
+
+
+@dataclass(frozen=True)
+class OpsCase:
+    """One lift of a cell: its seed and its key in the store."""
+
+    cell_index: int
+    cell: Cell
+    seed: int
+
+    @property
+    def key(self) -> str:
+        return f"{self.cell.key()}|seed={self.seed}"
+
+
+@dataclass(frozen=True)
+class OperabilitySpec:
+    """What an operability run simulates (module docstring); validated when built.
+
+    Attributes
+    ----------
+    hs, tp : tuple of float
+        Significant wave heights [m] and peak periods [s], full scale.
+    headings : tuple of float
+        Wave headings [deg]: 0 following, 90 beam, 180 head.
+    seeds : int
+        Cases (independent realisations) per cell (>= 1).
+    seed0 : int
+        Seed of the first case; the k-th case of every cell has ``seed0 + k``.
+    laws : tuple of str
+        Tension laws.
+    mechanisms : tuple of (str, Mechanism)
+        Labelled tagline mechanisms (default the configuration's).
+    duration : float
+        Duration of the lift [s], simulation time (model scale under a Froude scale).
+    config : Config
+        Model parameters.
+    sea : dict
+        Sea settings common to every cell (``spectrum``, ``gamma``, ``froude_scale``,
+        ``rao``, ``components``, ``ramp``).
+    sample_dt : float
+        Output interval [s].
+    dt : float or None
+        RK4 step [s] (None: the law's automatic step).
+    """
+
+    hs: tuple[float, ...]
+    tp: tuple[float, ...]
+    headings: tuple[float, ...] = (90.0,)
+    seeds: int = 10
+    seed0: int = 0
+    laws: tuple[str, ...] = ("none", "damping")
+    mechanisms: tuple[tuple[str, Mechanism], ...] = ()
+    duration: float = 600.0
+    config: Config = field(default_factory=Config)
+    sea: dict[str, Any] = field(default_factory=dict)
+    sample_dt: float = 0.01
+    dt: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "hs", _values("hs", "m", self.hs, True))
+        object.__setattr__(self, "tp", _values("tp", "s", self.tp, True))
+        object.__setattr__(self, "headings", _values("headings", "deg", self.headings, False))
+        for name, lo in (("seeds", 1), ("seed0", 0)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < lo:
+                opt = "--seeds" if name == "seeds" else "--seed"
+                raise ConfigError(f"{opt} {v!r} is out of range; allowed: an integer >= {lo}")
+        laws = tuple(self.laws)
+        if not laws:
+            raise ConfigError("--laws: give at least one tension law")
+        for law in laws:
+            if law not in law_names():
+                from cditm.config import unknown_name_message
+
+                raise ConfigError("--laws: " + unknown_name_message(law, law_names(),
+                                                                   what="tension law"))
+        if len(set(laws)) != len(laws):
+            raise ConfigError(f"--laws {','.join(laws)}: a law is given twice")
+        object.__setattr__(self, "laws", laws)
+        mechs = tuple(self.mechanisms) or ((self.config.mechanism.kind, self.config.mechanism),)
+        labels = [m[0] for m in mechs]
+        if len(set(labels)) != len(labels):
+            raise ConfigError(f"--mechanisms {','.join(labels)}: a mechanism is given twice")
+        object.__setattr__(self, "mechanisms", mechs)
+        d = self.duration
+        if isinstance(d, bool) or not isinstance(d, numbers.Real) or not (
+                math.isfinite(d) and d > 0):
+            raise ConfigError(f"--duration {d!r} s is out of range; allowed: > 0 s")
+        object.__setattr__(self, "duration", float(d))
+        n = round(self.duration / self.sample_dt)
+        if n < 10 or abs(n * self.sample_dt - self.duration) > 1e-9 * max(1.0, self.duration):
+            raise ConfigError(f"--duration {self.duration:g} s is out of range; allowed: a "
+                              f"whole multiple of sample_dt={self.sample_dt:g} s, at least 10 "
+                              f"samples")
+        unknown = set(self.sea) - {"spectrum", "gamma", "froude_scale", "rao", "components",
+                                   "ramp"}
+        if unknown:
+            raise ConfigError(f"operability: sea setting {sorted(unknown)[0]} is set by the "
+                              f"grid (--hs, --tp, --headings, --seeds), not by [sea] or its "
+                              f"option")
+        # checks every sea state of the grid once (gamma range, Froude scale, ...)
+        for hs in self.hs:
+            for tp in self.tp:
+                self.sea_spec(hs, tp, self.headings[0], self.seed0)
+
+    # ---- cells and cases ----------------------------------------------------------------
+    @property
+    def froude_scale(self) -> float:
+        return float(self.sea.get("froude_scale") or 1.0)
+
+    def cells(self) -> list[Cell]:
+        """Every cell, law-major (cases of one law are alike in cost), then mechanism,
+        heading, Tp, Hs."""
+        out = []
+        for law in self.laws:
+            mechs = [NO_MECHANISM] if law == "none" else [m for m, _ in self.mechanisms]
+            for mech in mechs:
+                for heading in self.headings:
+                    for tp in self.tp:
+                        for hs in self.hs:
+                            out.append(Cell(hs, tp, heading, law, mech))
+        return out
+
+    def cases(self) -> list[OpsCase]:
+        """Every case: each cell with each seed."""
+        return [OpsCase(i, c, self.seed0 + k) for i, c in enumerate(self.cells())
+                for k in range(self.seeds)]
+
+    def variants(self) -> list[str]:
+        return list(dict.fromkeys(c.variant for c in self.cells()))
+
+    def config_of(self, cell: Cell) -> Config:
+        """The model configuration of ``cell`` (its mechanism)."""
+        if cell.mechanism == NO_MECHANISM:
+            return self.config.replace(mechanism=self.mechanisms[0][1])
+        return self.config.replace(mechanism=dict(self.mechanisms)[cell.mechanism])
+
+    # ---- the sea --------------------------------------------------------------------------
+    def sea_spec(self, hs: float, tp: float, heading: float, seed: int) -> Any:
+        """The :class:`~cditm.sea.irregular.SeaSpec` of one case."""
+        from cditm.sea.irregular import SeaSpec
+
+        kwargs: dict[str, Any] = {"seed": int(seed), "hs": hs, "tp": tp, "heading": heading,
+                                  "gamma": self.sea.get("gamma"), "ramp": self.sea.get("ramp")}
+        for key, arg in (("spectrum", "spectrum"), ("froude_scale", "froude_scale"),
+                         ("components", "n_components")):
+            if self.sea.get(key) is not None:
+                kwargs[arg] = self.sea[key]
+        try:
+            return SeaSpec(**kwargs)
+        except ConfigError as exc:
+            raise ConfigError(f"sea state hs={hs:g} m, tp={tp:g} s: {exc}") from None
+
+    @property
+    def settled(self) -> float:
+        """Start of every case's evaluation window [s]: the longest start-up of the grid
+        (ramp, and at least one peak period), rounded up to the output interval."""
+        longest = max(max(s.ramp_used, s.tp / math.sqrt(s.froude_scale))
+                      for s in (self.sea_spec(self.hs[0], tp, self.headings[0], 0)
+                                for tp in self.tp))
+        return math.ceil(longest / self.sample_dt - 1e-9) * self.sample_dt
+
+    @property
+    def t_end(self) -> float:
+        """Duration of every run [s]: start-up plus the lift."""
+        n = round((self.settled + self.duration) / self.sample_dt)
+        return n * self.sample_dt
+
+    # ---- identity ------------------------------------------------------------------------
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready description (what :meth:`digest` hashes)."""
+        sea = dict(self.sea)
+        if sea.get("rao"):
+            path = Path(sea["rao"])
+            try:
+                sea["rao_sha256"] = hashlib.sha256(path.read_bytes()).hexdigest()
+            except OSError as exc:
+                raise ConfigError(f"--rao {str(path)!r}: cannot read it ({exc.strerror})"
+                                  ) from None
+            sea["rao"] = path.name
+        return {
+            "store_format": STORE_FORMAT,
+            "hs_m": list(self.hs), "tp_s": list(self.tp), "headings_deg": list(self.headings),
+            "seeds": self.seeds, "seed0": self.seed0, "laws": list(self.laws),
+            "mechanisms": {label: m.as_dict() for label, m in self.mechanisms},
+            "duration_s": self.duration, "sample_dt_s": self.sample_dt, "dt_s": self.dt,
+            "config": {k: v for k, v in self.config.as_dict().items() if k != "mechanism"},
+            "sea": sea,
+        }
+
+    def digest(self) -> str:
+        """SHA-256 of :meth:`as_dict` as canonical JSON."""
+        text = json.dumps(self.as_dict(), sort_keys=True, separators=(",", ":"),
+                          default=_jsonable)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    if dataclasses.is_dataclass(value):
+        return dataclasses.asdict(value)
+    raise TypeError(f"not JSON-serialisable: {value!r}")
+
+
+@dataclass
+class LazySea:
+    """Excitation: an irregular sea drawn on first use, in the worker that runs the case.
+
+    Drawing a sea (:meth:`~cditm.sea.irregular.IrregularMotion.from_sea`: the roll damping
+    linearised for the sea state, equal-energy bins, 1500 components) costs about 40 ms; done
+    here it runs in parallel with the other cases instead of before them, and only a few
+    numbers travel to a process or Dask worker.
+    """
+
+    spec: Any
+    vessel: Any = None
+    _motion: Any = field(default=None, repr=False, compare=False)
+
+    @property
+    def motion(self) -> Any:
+        if self._motion is None:
+            from cditm.sea.irregular import IrregularMotion
+
+            self._motion = IrregularMotion.from_sea(self.spec, self.vessel)
+        return self._motion
+
+    @property
+    def period(self) -> float:
+        return self.spec.tp / math.sqrt(self.spec.froude_scale)
+
+    @property
+    def settled(self) -> float:
+        return max(self.spec.ramp_used, self.period)
+
+    def sample(self, t: np.ndarray) -> Any:
+        return self.motion.sample(t)
+
+    def describe(self) -> dict[str, float | int | str]:
+        return self.motion.describe()
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"spec": self.spec, "vessel": self.vessel, "_motion": None}
