@@ -16,11 +16,11 @@ import sys
 from collections.abc import Sequence
 
 from cditm import __version__
-from cditm.cli import design, linear, run, studies
+from cditm.cli import design, linear, operations, run, studies
 from cditm.cli.common import EXIT_ERROR, EXIT_STOPPED, Parser
 from cditm.errors import CditmError
 
-MODULES = (run, design, studies, linear)
+MODULES = (run, design, studies, linear, operations)
 COMMANDS = {name: fn for m in MODULES for name, fn in m.COMMANDS.items()}
 
 __all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_STOPPED", "build_parser", "main"]
