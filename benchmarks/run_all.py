@@ -22,6 +22,7 @@ SCRIPTS = {
     "irregular": ["bench_irregular.py"],
     "linear": ["bench_linear.py"],
     "memory": ["bench_memory.py", "--quick"],  # the 1e6-s streamed run: bench_memory.py alone
+    "operability": ["bench_operability.py", "--quick"],  # the 1200-case grid: run it alone
 }
 
 

@@ -284,8 +284,7 @@ def cmd_operability(args: argparse.Namespace) -> int:
                "characteristic": criteria.characteristic, "criteria": criteria.as_dict(),
                "seeds": [spec.seed0 + k for k in range(spec.seeds)],
                "duration_s": spec.duration, "window_s": [spec.settled, spec.t_end],
-               "store": str(store_dir), "spec_digest": spec.digest(), "files": files,
-               "screened": []}
+               "store": str(store_dir), "spec_digest": spec.digest(), "files": files}
     if work is not None:
         summary["workability"] = work
         summary["scatter"] = scatter.source

@@ -269,7 +269,7 @@ def characteristic_values(extremes: np.ndarray | list[float], mpms: np.ndarray |
         "p90": q, "p90_lo": q_lo, "p90_hi": q_hi,
         "gumbel_mu": fit.mu, "gumbel_beta": fit.beta,
         "gumbel_p90": g, "gumbel_p90_lo": g_lo, "gumbel_p90_hi": g_hi,
-        "rayleigh_mpm": float(sign * r.mean()) if r.size else math.nan,
+        "rayleigh_mpm": float(r.mean()) if r.size else math.nan,  # already signed
         "min": float(a.min()) if a.size else math.nan,
         "max": float(a.max()) if a.size else math.nan,
     }

@@ -15,7 +15,8 @@ covers little of the site says so.
 Zero up-crossing periods (the North Atlantic table: DNV-RP-C205 Table C-2, IACS Rec. 34,
 shipped as ``data/north_atlantic_dnv_rp_c205_c2.csv``) are turned into peak periods for the
 JONSWAP spectrum of the analysis by DNV-RP-C205 3.5.5.4: ``Tz / Tp = 0.6673 + 0.05037 gamma -
-0.006230 gamma^2 + 0.0003341 gamma^3`` (0.7104 for Pierson-Moskowitz, gamma = 1), with
+0.006230 gamma^2 + 0.0003341 gamma^3`` (for Pierson-Moskowitz the exact ``(5 pi / 4)^(-1/4) =
+0.7104``; the fit gives 0.7118 at gamma = 1), with
 gamma from the DNV rule (:func:`cditm.sea.spectra.dnv_gamma`) of the sea state itself
 (iterated, since gamma depends on Tp). Each Hs class is represented by its listed value (the
 class midpoint of Table C-2).
@@ -34,6 +35,7 @@ import numpy as np
 from cditm.errors import ConfigError
 
 NORTH_ATLANTIC = "north-atlantic"
+PM_TZ_OVER_TP = (1.25 * math.pi) ** -0.25  # Pierson-Moskowitz: 2 pi sqrt(m0 / m2) / Tp
 _DATA = "north_atlantic_dnv_rp_c205_c2.csv"
 
 
@@ -67,7 +69,7 @@ class ScatterDiagram:
 
 
 def tz_over_tp(gamma: float) -> float:
-    """``Tz / Tp`` of a JONSWAP spectrum (DNV-RP-C205 3.5.5.4; 0.7104 at gamma = 1)."""
+    """``Tz / Tp`` of a JONSWAP spectrum (the DNV-RP-C205 3.5.5.4 fit; 0.7118 at gamma = 1)."""
     return 0.6673 + 0.05037 * gamma - 0.006230 * gamma**2 + 0.0003341 * gamma**3
 
 
@@ -75,13 +77,13 @@ def tp_from_tz(hs: float, tz: float, spectrum: str = "jonswap",
                gamma: float | None = None) -> float:
     """Peak period [s] of a sea state given by ``Hs`` [m] and ``Tz`` [s].
 
-    Pierson-Moskowitz: ``Tp = Tz / 0.7104``; JONSWAP: ``gamma`` as given or by the DNV rule of
-    (Hs, Tp), iterated to a fixed point (``Tz/Tp`` changes by at most 10 % over gamma 1-5).
+    Pierson-Moskowitz: ``Tp = Tz / 0.7104`` (exact); JONSWAP: ``gamma`` as given or by the DNV
+    rule of (Hs, Tp), iterated to a fixed point (``Tz/Tp`` changes by at most 10 % over gamma 1-5).
     """
     from cditm.sea.spectra import dnv_gamma
 
     if spectrum == "pm":
-        return tz / tz_over_tp(1.0)
+        return tz / PM_TZ_OVER_TP
     tp = tz / tz_over_tp(gamma if gamma is not None else 1.0)
     for _ in range(50):
         g = gamma if gamma is not None else dnv_gamma(hs, tp)
