@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cditm.cli.common import add_mechanism_option, print_json
+from cditm.cli.common import add_mechanism_option, command_help, print_json
 from cditm.errors import ConfigError
 
 SEA_KEYS = ("spectrum", "gamma", "froude_scale", "rao", "components", "ramp")
@@ -26,7 +26,19 @@ BACKENDS = ("threads", "processes", "dask")
 def register(sub: Any) -> None:
     """Add this module's sub-commands to the ``cditm`` parser."""
     p = sub.add_parser("operability", help="operability of the lift over a grid of sea states "
-                       "(seeds per cell, criteria, limiting Hs, workability)")
+                       "(seeds per cell, criteria, limiting Hs, workability)", **command_help(
+                           ["cditm operability --hs 0.5,1 --tp 6,8 --seeds 3 --duration 60 "
+                            "--froude-scale 30",
+                            "cditm operability --hs 0.5,1 --tp 6,8 --seeds 3 --duration 60 "
+                            "--froude-scale 30 --resume --criterion psi_i=8",
+                            "cditm operability --hs 0.5:3:0.5 --tp 5,7,9 --headings 90,180 "
+                            "--froude-scale 30 --scatter north-atlantic --operation-hours 12"],
+                           "OUT_DIR/operability.csv (one row per cell), operability_limits.csv "
+                           "(limiting Hs), operability.nc, operability.png (heat maps), "
+                           "workability.csv (with --scatter); the store STORE/cases.sqlite "
+                           "(default OUT_DIR/store), every finished case committed at once",
+                           interrupted="interrupted (Ctrl-C): the finished cases stay in the "
+                                       "store; --resume continues"))
     g = p.add_argument_group("grid (full-scale sea states)")
     g.add_argument("--hs", required=True, metavar="LIST",
                    help="significant wave heights [m]: v1,v2,... or start:stop:step")
@@ -98,7 +110,11 @@ def register(sub: Any) -> None:
     w.add_argument("--alpha-table", metavar="FILE.csv", help="another alpha-factor table")
 
     p = sub.add_parser("weather-window", help="DNV-ST-N001 reference period, alpha factor and "
-                       "forecast limit of a weather-restricted operation")
+                       "forecast limit of a weather-restricted operation", **command_help(
+                           ["cditm weather-window --operation-hours 12 --contingency-hours 6 "
+                            "--hs-limit 2.5",
+                            "cditm weather-window --operation-hours 48 --hs-limit 2 "
+                            "--forecast-level B --json"], "none"))
     p.add_argument("--operation-hours", type=float, required=True, metavar="H",
                    help="planned operation period T_POP [h]")
     p.add_argument("--contingency-hours", type=float, default=0.0, metavar="H",
@@ -225,8 +241,6 @@ def cmd_operability(args: argparse.Namespace) -> int:
     for name, value in (("--workers", args.workers), ("--chunk", args.chunk)):
         if value is not None and value < 1:
             raise ConfigError(f"{name} {value} is out of range; allowed: an integer >= 1")
-    if args.resume and not (args.store or args.out_dir):
-        raise ConfigError("--resume needs the --store of the run to continue")
     table = None
     if args.operation_hours is not None:
         from cditm.operations.weather import weather_window
@@ -241,8 +255,6 @@ def cmd_operability(args: argparse.Namespace) -> int:
     out_dir = Path(args.out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise ConfigError(f"--out-dir {str(out_dir)!r} is a file, not a folder")
-    if not args.no_plot:
-        from cditm.plotting import check_figure_path  # noqa: F401 - matplotlib is importable
     store_dir = Path(args.store) if args.store else out_dir / "store"
     spec_json = json.loads(json.dumps(spec.as_dict(), default=_jsonable))
     workers = args.workers or os.cpu_count() or 1

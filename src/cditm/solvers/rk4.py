@@ -50,7 +50,7 @@ def check_dt(dt: Any, sample_dt: float) -> tuple[float, int]:
         raise ConfigError(f"dt={dt!r} s is out of range; allowed: [{MIN_DT:g}, "
                           f"sample_dt={sample_dt:g}] s")
     stride = round(sample_dt / dt)
-    if stride < 1 or abs(stride * dt - sample_dt) > 1e-9 * sample_dt:
+    if stride < 1 or abs(stride * dt - sample_dt) > 1e-6 * sample_dt:  # float32 steps too
         raise ConfigError(
             f"dt={dt:g} s must divide the output interval sample_dt={sample_dt:g} s "
             f"a whole number of times")

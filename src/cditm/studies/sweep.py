@@ -23,6 +23,10 @@ from cditm.errors import ConfigError
 from cditm.excitation import Excitation
 
 MAX_VALUES = 10_000
+#: Largest grid a sweep runs (values of every parameter multiplied, times the laws).
+MAX_CASES = 1_000_000
+#: Names of the files of an interrupted sweep (the finished cases), beside the complete ones.
+PARTIAL_STEM = "sweep.partial"
 
 
 def _number(name: str, text: str) -> float:
@@ -49,9 +53,11 @@ def parse_values(name: str, text: str) -> list[float]:
         if step <= 0 or stop < start:
             raise ConfigError(f"sweep {name}={text!r}: a range needs step > 0 and "
                               "stop >= start")
-        n = math.floor((stop - start) / step + 1e-9)
-        if n + 1 > MAX_VALUES:
-            raise ConfigError(f"sweep {name}={text!r}: {n + 1} values; at most {MAX_VALUES}")
+        count = (stop - start) / step + 1e-9
+        if not count < MAX_VALUES:  # also an overflow to inf (a tiny step)
+            shown = f"{math.floor(count) + 1}" if count < 1e15 else f"{count + 1:.3g}"
+            raise ConfigError(f"sweep {name}={text!r}: {shown} values; at most {MAX_VALUES}")
+        n = math.floor(count)
         return [round(start + k * step, 12) for k in range(n + 1)]
     items = text.split(",")
     if any(not item.strip() for item in items):
@@ -86,6 +92,22 @@ def parse_sweep(specs: Sequence[str]) -> dict[str, list[float]]:
     return out
 
 
+def grid_size(values: dict[str, Sequence[float]], laws: Sequence[str] | None = None) -> int:
+    """Number of cases of the grid of ``values`` times ``laws``, refused past :data:`MAX_CASES`.
+
+    Computed from the counts alone, before any case is built.
+    """
+    n = max(len(laws), 1) if laws else 1
+    for seq in values.values():
+        n *= len(seq)
+    if n > MAX_CASES:
+        counts = " x ".join([*(f"{len(v)} {k}" for k, v in values.items()),
+                             *([f"{len(laws)} laws"] if laws else [])])
+        raise ConfigError(f"sweep of {n:,} cases ({counts}); allowed: at most {MAX_CASES:,} "
+                          "cases (fewer values, or several sweeps)")
+    return n
+
+
 def run_sweep(values: dict[str, list[float]], base: Config | None = None,
               laws: Sequence[str] | None = None, law: str = "damping",
               t_end: float = 30.0, excitation: Excitation | None = None,
@@ -101,6 +123,7 @@ def run_sweep(values: dict[str, list[float]], base: Config | None = None,
     """
     if window_start is not None and window_start > t_end:
         raise ConfigError(f"window_start={window_start:g} s is after t_end={t_end:g} s")
+    grid_size(values, laws)
     cases = grid(base, laws=list(laws) if laws else None, **values)
     if sea_values:
         from cditm.sea.sweep import sea_cases
@@ -159,39 +182,74 @@ def _unit(name: str) -> str:
 
 
 def prepare_out_dir(path: str | Path, option: str = "--out-dir") -> Path:
-    """The output folder, created if missing (its parent must exist); one-line errors."""
+    """The output folder, created if missing (its parent must exist); one-line errors.
+
+    The folder must take new files (checked by writing one), before any work is done.
+    """
+    from cditm.output import check_writable_folder
+
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise ConfigError(f"{option} {str(path)!r} exists and is not a folder")
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
         raise ConfigError(f"{option} {str(path)!r}: folder {str(parent)!r} does not exist")
-    path.mkdir(exist_ok=True)
+    try:
+        path.mkdir(exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"{option} {str(path)!r}: cannot create the folder: "
+                          f"{exc.strerror or exc}") from None
+    check_writable_folder(path, option)
     return path
 
 
+def sweep_files(out_dir: Path, names: Sequence[str], partial: bool = False) -> list[Path]:
+    """The files a sweep of parameters ``names`` writes into ``out_dir``.
+
+    A complete sweep: ``sweep.csv``, ``sweep.nc`` and ``sweep_NAME.png`` per parameter; an
+    interrupted one only ``sweep.partial.csv`` and ``sweep.partial.nc`` (no figures), so it
+    never replaces the files of a complete sweep.
+    """
+    stem = PARTIAL_STEM if partial else "sweep"
+    files = [out_dir / f"{stem}.csv", out_dir / f"{stem}.nc"]
+    if not partial:
+        files += [out_dir / f"sweep_{name}.png" for name in names]
+    return files
+
+
 def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir: Path,
-                t_end: float, plot: bool = True) -> tuple[list[str], list[list[Any]], list[str]]:
+                t_end: float, plot: bool = True, partial: bool = False,
+                ) -> tuple[list[str], list[list[Any]], list[str]]:
     """Write ``sweep.csv``, ``sweep.nc`` and one figure per swept parameter into ``out_dir``.
 
-    Returns the table header, its rows and the files written.
+    ``partial`` (an interrupted batch): write ``sweep.partial.csv`` and ``sweep.partial.nc``
+    instead, and no figures, leaving the files of an earlier complete sweep as they are.
+    Returns the table header, its rows and the files written. The files are written into a
+    staging folder and moved into ``out_dir`` together once all are written, so an error or
+    Ctrl-C while writing never leaves a new table beside old figures.
     """
     from cditm import __version__
-    from cditm.output import write_netcdf, write_table_csv
+    from cditm.output import atomic_folder_files, write_netcdf, write_table_csv
 
+    out_dir = Path(out_dir)
+    csv_path, nc_path = sweep_files(out_dir, list(values), partial)[:2]
     header, rows = metrics_table(ds)
-    write_table_csv(out_dir / "sweep.csv", header, rows,
-                    {"cditm_version": __version__, "swept": ds.attrs["swept"],
-                     "laws": ds.attrs["laws"], "t_end_s": t_end,
-                     "base_config": json.dumps(config.as_dict())})
-    write_netcdf(ds, out_dir / "sweep.nc")
-    files = [str(out_dir / "sweep.csv"), str(out_dir / "sweep.nc")]
-    if plot:
-        from cditm.plotting_studies import plot_sweep
+    files = [str(csv_path), str(nc_path)]
+    with atomic_folder_files(out_dir) as stage:
+        write_table_csv(stage / csv_path.name, header, rows,
+                        {"cditm_version": __version__, "swept": ds.attrs["swept"],
+                         "laws": ds.attrs["laws"], "t_end_s": t_end,
+                         "base_config": json.dumps(config.as_dict()),
+                         **({"interrupted": "yes: cases with status -2 were not run"}
+                            if partial else {})})
+        write_netcdf(ds, stage / nc_path.name)
+        if plot and not partial:
+            from cditm.plotting_studies import plot_sweep
 
-        for name in values:
-            xs, lines = sweep_lines(ds, name)
-            files.append(str(plot_sweep(xs, lines, out_dir / f"sweep_{name}.png",
-                                        f"{name} [{_unit(name)}]",
-                                        title=f"cditm sweep of {name}")))
+            for name in values:
+                xs, lines = sweep_lines(ds, name)
+                figure = f"sweep_{name}.png"
+                plot_sweep(xs, lines, stage / figure, f"{name} [{_unit(name)}]",
+                           title=f"cditm sweep of {name}")
+                files.append(str(out_dir / figure))
     return header, rows, files
