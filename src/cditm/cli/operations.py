@@ -383,7 +383,7 @@ def write_outputs(out_dir: Path, spec: Any, criteria: Any, ev: Any, work: Any, *
         path = out_dir / "operability.png"
         plot_operability(ev.cells, path, f"cditm operability: utilisation of the "
                          f"{criteria.characteristic} ({', '.join(criteria.names())}), "
-                         f"{spec.seeds} seeds, {spec.duration:g}-s lifts")
+                         f"{spec.seeds} seed(s) per cell, {spec.duration:g}-s lifts")
         files.append(str(path))
     return files
 

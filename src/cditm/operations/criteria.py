@@ -12,7 +12,7 @@ psi_i                  deg      max   peak ``|psi_i|``, in-plane swing in the cr
 psi_o                  deg      max   peak ``|psi_o|``, out-of-plane swing, crane frame (eq. 1)
 psi_i_inertial         deg      max   peak in-plane swing against the true vertical (eq. 13)
 psi_o_inertial         deg      max   peak out-of-plane swing against the true vertical
-excursion              m        max   peak horizontal payload excursion from its rest point
+excursion              m        max   peak horizontal payload excursion from rest, inertial x0 y0
 tension_ratio_min      -        min   lowest tagline tension / its static pre-tension
 tagline_tension_max    N        max   highest tension of any tagline
 hoist_daf              -        max   hoist dynamic amplification: max / static hoist tension
@@ -98,7 +98,8 @@ CATALOGUE: dict[str, CriterionSpec] = {c.name: c for c in (
     CriterionSpec("psi_o_inertial", "deg", "max",
                   "peak |out-of-plane swing| against the true vertical (eq. 13)", hi=90.0),
     CriterionSpec("excursion", "m", "max",
-                  "peak horizontal payload excursion from its rest point (x_P, y_P)"),
+                  "peak horizontal payload excursion from its rest point, inertial frame "
+                  "(x_P, y_P of eqs. 6-7)"),
     CriterionSpec("tension_ratio_min", "", "min",
                   "lowest tagline tension / its static pre-tension (no slack: >= 0.1)",
                   hi=1.0, needs="taglines"),
