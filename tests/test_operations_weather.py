@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +13,8 @@ from cditm.errors import ConfigError
 from cditm.operations import weather
 from cditm.operations.criteria import Criteria, load_criteria
 from cditm.operations.workability import read_scatter, tp_from_tz, tz_over_tp, workability
+
+ROOT = Path(__file__).resolve().parents[1]
 
 # printed row totals of DNV-RP-C205 Table C-2 (Hs 0.5 .. 16.5 m) and column totals (Tz)
 ROW_TOTALS = [3050, 22575, 23810, 19128, 13289, 8328, 4806, 2586, 1309, 626, 285, 124, 51, 21,
@@ -105,3 +108,5 @@ def test_criteria_from_toml_and_options(tmp_path):
     with pytest.raises(ConfigError, match="characteristic"):
         Criteria(characteristic="median")
     assert math.isclose(c.limit("excursion"), 0.05)
+    example = load_criteria(ROOT / "examples" / "operability.toml")
+    assert example.characteristic == "p90" and example.limit("tension_ratio_min") == 0.1

@@ -16,8 +16,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cditm.cli.common import add_mechanism_option, command_help, print_json
-from cditm.errors import ConfigError
+from cditm.cli.common import EXIT_INTERRUPTED, add_mechanism_option, command_help, print_json
+from cditm.errors import ConfigError, Terminated
 
 SEA_KEYS = ("spectrum", "gamma", "froude_scale", "rao", "components", "ramp")
 BACKENDS = ("threads", "processes", "dask")
@@ -267,12 +267,15 @@ def cmd_operability(args: argparse.Namespace) -> int:
             reused, computed = run_cases(spec, store, backend=backend, workers=workers,
                                          client=client, chunk=args.chunk,
                                          progress=args.progress)
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, Terminated) as exc:
             n = len(store.finished_keys())
-            print(f"cditm: interrupted: {n} of {len(spec.cases())} case(s) are in the store "
+            what = "interrupted" if isinstance(exc, KeyboardInterrupt) else "terminated"
+            print(f"cditm: {what}: {n} of {len(spec.cases())} case(s) are in the store "
                   f"{store_dir}; continue with the same options and --resume",
                   file=sys.stderr)
-            return 130
+            if isinstance(exc, Terminated):
+                raise
+            return EXIT_INTERRUPTED
         records = store.records()
     finally:
         if closer is not None:
