@@ -104,6 +104,9 @@ def test_p90_order_statistic_interval_covers_at_least_its_level():
 def test_p90_with_ten_seeds_is_not_bounded_above_at_95_percent():
     lo, hi = E.quantile_ci(np.arange(1.0, 11.0))
     assert hi == math.inf and lo == 7.0
+    # two-sided 95 %: the largest value bounds P90 once 1 - 0.9^n >= 0.975, n >= 36
+    assert E.quantile_ci(np.arange(35.0))[1] == math.inf
+    assert E.quantile_ci(np.arange(36.0))[1] == 35.0
     assert E.empirical_quantile(np.arange(1.0, 11.0)) == pytest.approx(9.9)
     assert E.empirical_quantile([4.0, 1.0]) == 4.0  # past the last plotting position
 

@@ -16,7 +16,7 @@ P90 of maxima (:func:`empirical_quantile`, :func:`quantile_ci`)
     largest, the largest). Its confidence interval is distribution-free: the order statistics
     ``x_(r), x_(s)`` whose binomial probability ``P(r <= B < s)``, ``B ~ Bin(n, p)``, reaches
     the confidence level; an end beyond the sample is open (reported as +-inf): 10 seeds do
-    not bound the P90 from above at 95 % (that takes 29).
+    not bound the P90 from above at 95 % (that takes 36).
 Gumbel fit (:func:`gumbel_fit`, :func:`gumbel_quantile_ci`)
     The maximum of many weakly dependent peaks tends to the Gumbel (Fisher-Tippett type I)
     distribution ``F(x) = exp(-exp(-(x - mu) / beta))``. ``mu`` (its mode: the most probable
