@@ -24,6 +24,7 @@ SCRIPTS = {
     "optimize": ["bench_optimize.py"],
     "memory": ["bench_memory.py", "--quick"],  # the 1e6-s streamed run: bench_memory.py alone
     "paper": ["bench_paper.py"],
+    "operability": ["bench_operability.py", "--quick"],  # the 1200-case grid: run it alone
 }
 
 

@@ -22,7 +22,7 @@ import threading
 from collections.abc import Iterator, Sequence
 
 from cditm import __version__
-from cditm.cli import design, design_commands, linear, run, studies, viz
+from cditm.cli import design, design_commands, linear, operations, run, studies, viz
 from cditm.cli.common import (
     EXIT_ERROR,
     EXIT_INTERRUPTED,
@@ -33,7 +33,7 @@ from cditm.cli.common import (
 )
 from cditm.errors import CditmError, Terminated
 
-MODULES = (run, design, studies, linear, viz, design_commands)
+MODULES = (run, design, studies, linear, viz, design_commands, operations)
 COMMANDS = {name: fn for m in MODULES for name, fn in m.COMMANDS.items()}
 
 __all__ = ["COMMANDS", "EXIT_ERROR", "EXIT_INTERRUPTED", "EXIT_STOPPED", "EXIT_TERMINATED",
