@@ -21,7 +21,7 @@ import sys
 import threading
 from collections.abc import Iterator, Sequence
 
-from cditm import __version__
+from cditm._version import __version__
 from cditm.cli import design, design_commands, linear, operations, run, studies, viz
 from cditm.cli.common import (
     EXIT_ERROR,

@@ -7,7 +7,7 @@ import sys
 import warnings
 from typing import Any
 
-from cditm import __version__
+from cditm._version import __version__
 from cditm.cli.common import (
     EXIT_STOPPED,
     add_config_options,

@@ -136,12 +136,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from cditm.errors import ConfigError
     from cditm.output import check_distinct
     from cditm.sea.settings import build_excitation, default_window_start
-    from cditm.sea.sweep import split_specs
     from cditm.studies.sweep import (
         grid_size,
         parse_sweep,
         prepare_out_dir,
         run_sweep,
+        split_specs,
         sweep_files,
         write_sweep,
     )

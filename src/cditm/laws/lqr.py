@@ -31,7 +31,9 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -201,6 +203,21 @@ class LqrDesign:
     poles: np.ndarray
 
 
+#: ``linearize(config, law=...)``, the linear model the gain is designed on. The linear layer
+#: sits above the laws (it linearises their compiled right-hand sides), so
+#: :mod:`cditm.linear.linearize` hands its function down here when it is imported (the
+#: package imports it, so it is in place before any law is made) instead of this module
+#: importing upward.
+_linearize: Callable[..., Any] | None = None
+
+
+def use_linearizer(linearize: Callable[..., Any]) -> None:
+    """Set the function the LQR design linearises the damping law with."""
+    global _linearize
+    _linearize = linearize
+    _design.cache_clear()
+
+
 def _tagline_key(config: Config) -> Config:
     """The parts of the configuration the design depends on (not the ship's motion)."""
     return config.replace(theta1x_amp=0.0, theta1y_amp=0.0, psi_i0=0.0, psi_o0=0.0,
@@ -216,9 +233,9 @@ def lqr_design(config: Config) -> LqrDesign:
 def _design(config: Config) -> LqrDesign:
     from scipy.linalg import solve_continuous_are
 
-    from cditm.linear import linearize
-
-    lin = linearize(config, law="damping")
+    if _linearize is None:
+        raise ConfigError("LQR: no linear model to design on (cditm.linear is not loaded)")
+    lin = _linearize(config, law="damping")
     split = lin.split
     if split is None:
         raise ConfigError("LQR: the mechanism has no taglines to control")

@@ -87,6 +87,7 @@ from cditm.errors import ConfigError
 from cditm.frames import crane_geometry, resolve_mechanism, rot
 from cditm.kinematics import swing_angles, swing_unit_vector
 from cditm.laws import TensionLaw, make_law
+from cditm.laws.lqr import use_linearizer
 from cditm.linear.kinematics import base_row
 from cditm.mechanism import Mechanism
 from cditm.results import tension_names
@@ -729,3 +730,6 @@ def _mode(name: str, eig: np.ndarray, participation: float) -> Mode:
     damped = 2.0 * math.pi / wd if wd > 1e-12 * max(wn, 1.0) else None
     order = tuple(sorted(eig, key=lambda v: (-v.imag, v.real)))
     return Mode(name, order, natural, damped, float(zeta) + 0.0, participation)
+
+
+use_linearizer(linearize)  # the LQR laws design their gain on this model

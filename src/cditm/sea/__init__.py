@@ -5,8 +5,8 @@ Modules: :mod:`~cditm.sea.spectra` (JONSWAP, Pierson-Moskowitz, DNV-RP-C205),
 the built-in parametric vessel, Froude scaling), :mod:`~cditm.sea.irregular` (the
 :class:`IrregularMotion` excitation) and :mod:`~cditm.sea.recorded` (the
 :class:`RecordedMotion` excitation from a CSV record), :mod:`~cditm.sea.settings` (the
-TOML ``[sea]`` section and the sea options, merged) and :mod:`~cditm.sea.sweep` (sweeping
-seed, Hs, Tp and heading). Command-line parsing lives in :mod:`cditm.cli.sea_options`.
+TOML ``[sea]`` section and the sea options, merged) and :mod:`~cditm.sea.sweep` (the
+sweepable seed, Hs, Tp and heading). Command-line parsing lives in :mod:`cditm.cli.sea_options`.
 """
 
 from cditm.sea.irregular import IrregularMotion, SeaSpec

@@ -9,6 +9,7 @@ metric too. :func:`metrics_table` gives the rows of the CSV.
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from collections.abc import Sequence
@@ -17,10 +18,11 @@ from typing import Any
 
 import numpy as np
 
-from cditm.batch import grid, simulate_many
+from cditm.batch import Case, grid, simulate_many
 from cditm.config import SPECS, Config, unknown_name_message
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation
+from cditm.sea.sweep import SWEEPABLE, check_sea_value
 
 MAX_VALUES = 10_000
 #: Largest grid a sweep runs (values of every parameter multiplied, times the laws).
@@ -108,6 +110,71 @@ def grid_size(values: dict[str, Sequence[float]], laws: Sequence[str] | None = N
     return n
 
 
+def split_specs(specs: Sequence[str]) -> tuple[list[str], dict[str, list[float | int]]]:
+    """Separate the sea specifications (``seed=...``, ``hs=...``) from the model's.
+
+    Returns the other specifications unchanged and ``{name: values}`` of the sea ones, parsed
+    like any sweep (``v1,v2`` or ``start:stop:step``) and checked: seeds integers >= 0, ``hs``
+    and ``tp`` > 0, ``heading`` finite.
+    """
+    rest: list[str] = []
+    sea: dict[str, list[float | int]] = {}
+    for spec in specs:
+        name, sep, text = spec.partition("=")
+        name = name.strip()
+        if not sep or name not in SWEEPABLE:
+            rest.append(spec)
+            continue
+        if name in sea:
+            raise ConfigError(f"sweep: {name} is given twice")
+        sea[name] = [check_sea_value(name, v) for v in parse_values(name, text)]
+    return rest, sea
+
+
+def sea_cases(cases: Sequence[Case], values: dict[str, Sequence[float | int]],
+              settings: Any) -> tuple[list[Case], float]:
+    """Every case of ``cases`` in every combination of the sea ``values``.
+
+    Each combination gets its own irregular excitation (its own random phases for its seed),
+    built from the sea settings (``[sea]`` and the options) with the swept values applied,
+    and the swept values label the cases (coordinates of the sweep's result).
+
+    Parameters
+    ----------
+    cases : sequence of cditm.batch.Case
+        The model cases (parameters and laws).
+    values : dict
+        Swept sea values (:func:`split_specs`).
+    settings : cditm.sea.settings.SeaSettings
+        The sea the swept values modify (sea state, spectrum, RAO file, ...).
+
+    Returns
+    -------
+    cases : list of Case
+        With their own excitation and the sea values added to their labels.
+    settled : float
+        The latest end of a start-up ramp over the excitations [s] (the default start of
+        the evaluation window, common to all cases).
+    """
+    from cditm.sea.settings import SeaSettings, build_excitation
+
+    settings = settings or SeaSettings()
+    names = list(values)
+    excitations = []
+    for combo in itertools.product(*(values[n] for n in names)):
+        labels = dict(zip(names, combo, strict=True))
+        where = ", ".join(f"{k}={v:g}" for k, v in labels.items())
+        try:
+            exc = build_excitation(settings.updated(**labels))
+        except ConfigError as exc_:
+            raise ConfigError(f"sweep {where}: {exc_}") from None
+        excitations.append((labels, exc))
+    out = [Case(c.config, c.law, exc, {**c.labels, **labels})
+           for c in cases for labels, exc in excitations]
+    settled = max((getattr(e, "settled", 0.0) or 0.0) for _, e in excitations)
+    return out, float(settled) if math.isfinite(settled) else 0.0
+
+
 def run_sweep(values: dict[str, list[float]], base: Config | None = None,
               laws: Sequence[str] | None = None, law: str = "damping",
               t_end: float = 30.0, excitation: Excitation | None = None,
@@ -119,15 +186,13 @@ def run_sweep(values: dict[str, list[float]], base: Config | None = None,
 
     ``solver`` passes ``sample_dt``, ``dt`` and ``method`` on to every run. ``sea_values``
     (``seed``, ``hs``, ``tp``, ``heading``) sweep the irregular sea ``sea``
-    (:func:`cditm.sea.sweep.sea_cases`): each case gets its own excitation.
+    (:func:`sea_cases`): each case gets its own excitation.
     """
     if window_start is not None and window_start > t_end:
         raise ConfigError(f"window_start={window_start:g} s is after t_end={t_end:g} s")
     grid_size(values, laws)
     cases = grid(base, laws=list(laws) if laws else None, **values)
     if sea_values:
-        from cditm.sea.sweep import sea_cases
-
         cases, settled = sea_cases(cases, sea_values, sea)
         window_start = min(settled, t_end) if window_start is None else window_start
     ds = simulate_many(cases, law=law, t_end=t_end, excitation=excitation, workers=workers,
@@ -178,8 +243,6 @@ def sweep_lines(ds: Any, x_name: str) -> tuple[np.ndarray, list[tuple[str, dict[
 
 
 def _unit(name: str) -> str:
-    from cditm.sea.sweep import SWEEPABLE
-
     return SPECS[name].unit if name in SPECS else SWEEPABLE.get(name, "")
 
 
@@ -245,7 +308,7 @@ def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir
     staging folder and moved into ``out_dir`` together once all are written, so an error or
     Ctrl-C while writing never leaves a new table beside old figures.
     """
-    from cditm import __version__
+    from cditm._version import __version__
     from cditm.output import atomic_folder_files, write_netcdf, write_table_csv
 
     out_dir = Path(out_dir)
