@@ -221,24 +221,40 @@ def read_numeric_table(path: str | Path, what: str, required: Sequence[str],
     text = _read_text(path, what)
     if "\r" in text:
         text = text.replace("\r\n", "\n").replace("\r", "\n")
-    pos, header_line = 0, 0
-    while True:  # the header: the first line that is not blank or a comment
-        end = text.find("\n", pos)
-        line = text[pos:] if end < 0 else text[pos:end]
-        header_line += 1
-        if _is_content(line):
-            break
-        if end < 0:
-            raise ConfigError(f"{path}: no header row")
-        pos = end + 1
+    line, header_line, end = _numeric_header(path, text)
     columns = _split_cells(line)
     _check_columns(path, header_line, columns, required, optional)
     body = "" if end < 0 else text[end + 1:].rstrip()
     del text
     use = [c for c in (*required, *optional) if c in columns]
-    idx = [columns.index(c) for c in use]
     if not body:
         return NumericTable(path, {c: np.empty(0) for c in use}, np.empty(0, dtype=np.int64))
+    lines, counts, source = _data_rows(body, header_line)
+    bad = np.flatnonzero(counts != len(columns))
+    if bad.size:
+        i = int(bad[0])
+        raise ConfigError(f"{path}: line {lines[i]}: {counts[i]} cells, expected {len(columns)}")
+    values = _parse_values(path, body, source, lines, columns, use)
+    return NumericTable(path, {c: values[:, k].copy() for k, c in enumerate(use)}, lines)
+
+
+def _numeric_header(path: Path, text: str) -> tuple[str, int, int]:
+    """The header (the first line that is not blank or a comment), its line number and the
+    position of its end in ``text`` (-1: the last line)."""
+    pos, header_line = 0, 0
+    while True:
+        end = text.find("\n", pos)
+        line = text[pos:] if end < 0 else text[pos:end]
+        header_line += 1
+        if _is_content(line):
+            return line, header_line, end
+        if end < 0:
+            raise ConfigError(f"{path}: no header row")
+        pos = end + 1
+
+
+def _data_rows(body: str, header_line: int) -> tuple[np.ndarray, np.ndarray, Any]:
+    """File line and cell count of each data row, and the source ``numpy.loadtxt`` reads."""
     if '"' in body or _SKIP_LINE.search(body):  # quoted cells or blank/comment lines: slow
         data, linenos = [], []
         for i, ln in enumerate(body.split("\n")):
@@ -247,19 +263,21 @@ def read_numeric_table(path: str | Path, what: str, required: Sequence[str],
                 linenos.append(header_line + 1 + i)
         lines = np.asarray(linenos, dtype=np.int64)
         counts = np.array([len(_split_cells(ln)) for ln in data], dtype=np.int64)
-        source: Any = data
-    else:  # one data row per line: count the cells on the bytes
-        raw = np.frombuffer(body.encode("utf-8"), dtype=np.uint8)
-        row_end = np.append(np.flatnonzero(raw == 10), raw.size)
-        commas = np.searchsorted(np.flatnonzero(raw == 44), row_end)
-        counts = np.diff(commas, prepend=0) + 1
-        del raw
-        lines = header_line + 1 + np.arange(row_end.size, dtype=np.int64)
-        source = io.StringIO(body)
-    bad = np.flatnonzero(counts != len(columns))
-    if bad.size:
-        i = int(bad[0])
-        raise ConfigError(f"{path}: line {lines[i]}: {counts[i]} cells, expected {len(columns)}")
+        return lines, counts, data
+    # one data row per line: count the cells on the bytes
+    raw = np.frombuffer(body.encode("utf-8"), dtype=np.uint8)
+    row_end = np.append(np.flatnonzero(raw == 10), raw.size)
+    commas = np.searchsorted(np.flatnonzero(raw == 44), row_end)
+    counts = np.diff(commas, prepend=0) + 1
+    del raw
+    lines = header_line + 1 + np.arange(row_end.size, dtype=np.int64)
+    return lines, counts, io.StringIO(body)
+
+
+def _parse_values(path: Path, body: str, source: Any, lines: np.ndarray, columns: list[str],
+                  use: list[str]) -> np.ndarray:
+    """The ``use`` columns as finite floats (rows x columns); one-line error naming a bad cell."""
+    idx = [columns.index(c) for c in use]
     try:
         values = np.loadtxt(source, delimiter=",", usecols=idx, ndmin=2, dtype=float,
                             comments=None, quotechar='"')
@@ -274,7 +292,7 @@ def read_numeric_table(path: str | Path, what: str, required: Sequence[str],
         text_cell = _split_cells(data[i])[idx[k]]
         raise ConfigError(f"{path}: line {lines[i]}, column {use[k]}: {text_cell!r} is not "
                           f"finite")
-    return NumericTable(path, {c: values[:, k].copy() for k, c in enumerate(use)}, lines)
+    return values
 
 
 def _first_bad_cell(path: Path, data: list[str], lines: np.ndarray, columns: list[str],

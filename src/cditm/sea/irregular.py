@@ -266,6 +266,16 @@ class SeaSpec:
             raise ConfigError(f"seed={self.seed!r} must be an integer >= 0")
         if self.spectrum not in SPECTRA:
             raise ConfigError(f"spectrum={self.spectrum!r} is not one of {', '.join(SPECTRA)}")
+        self._resolve_height_period()
+        self._check_gamma()
+        if self.heading is not None:
+            if not math.isfinite(self.heading):
+                raise ConfigError(f"heading={self.heading!r} deg must be finite")
+            object.__setattr__(self, "heading", self.heading % 360.0)
+        self._check_discretisation()
+
+    def _resolve_height_period(self) -> None:
+        """Hs and Tp from the sea state (where not given), then checked."""
         if self.sea_state is not None:
             hs, tp = sea_state_parameters(self.sea_state, self.hs, self.tp)
             object.__setattr__(self, "hs", hs)
@@ -273,15 +283,16 @@ class SeaSpec:
         if self.hs is None or self.tp is None:
             raise ConfigError("give a sea state (--sea-state) or both Hs (--hs) and Tp (--tp)")
         spectra._check(float(self.hs), float(self.tp))
+
+    def _check_gamma(self) -> None:
         if self.gamma is not None and self.spectrum == "pm":
             raise ConfigError("gamma applies to the JONSWAP spectrum, not to 'pm'")
         if self.gamma is not None and not 1.0 <= self.gamma <= 7.0:
             raise ConfigError(f"gamma={self.gamma!r} is out of range; allowed: [1, 7] "
                               f"(DNV-RP-C205 3.5.5.5)")
-        if self.heading is not None:
-            if not math.isfinite(self.heading):
-                raise ConfigError(f"heading={self.heading!r} deg must be finite")
-            object.__setattr__(self, "heading", self.heading % 360.0)
+
+    def _check_discretisation(self) -> None:
+        """Froude scale, number of components and ramp."""
         froude_time_factor(self.froude_scale)
         if not self.froude_scale >= 1.0:
             raise ConfigError(f"froude_scale={self.froude_scale!r} is out of range; allowed: "

@@ -227,8 +227,18 @@ class RecordedMotion:
 
     def __post_init__(self) -> None:
         t = np.asarray(self.t, dtype=float)
-        rows = self.rows if self.rows is not None else np.arange(t.size) + 1
-        where = lambda i: f"line {rows[i]}" if self.rows is not None else f"sample {i}"  # noqa: E731
+        self._check_settings(t)
+        med = self._check_sampling(t)
+        self._check_resolution(t, med)
+        object.__setattr__(self, "t", t)
+        self._fit(t, med)
+
+    def _where(self, i: int) -> str:
+        """Sample ``i`` for messages: its file line when known."""
+        return f"line {self.rows[i]}" if self.rows is not None else f"sample {i}"
+
+    def _check_settings(self, t: np.ndarray) -> None:
+        """Required columns, ``max_dt``, ``window`` and the record's length."""
         for c in ("theta1x", "theta1y"):
             if c not in self.columns:
                 raise ConfigError(f"{self.source}: missing column {c}")
@@ -238,6 +248,10 @@ class RecordedMotion:
             raise ConfigError(f"window={self.window!r} s must be finite and > 0")
         if t.size < MIN_WINDOW:
             raise ConfigError(f"{self.source}: {t.size} samples; need at least {MIN_WINDOW}")
+
+    def _check_sampling(self, t: np.ndarray) -> float:
+        """Increasing, fine enough, no gap, evenly sampled; returns the median step [s]."""
+        where = self._where
         dt = np.diff(t)
         if np.any(dt <= 0):
             i = int(np.flatnonzero(dt <= 0)[0]) + 1
@@ -259,6 +273,10 @@ class RecordedMotion:
                 f"{self.source}: step of {dt[i]:g} s between {where(i)} and {where(i + 1)}; "
                 f"the record must be evenly sampled (every {med:g} s, +-"
                 f"{100 * EVEN_TOLERANCE:g} %)")
+        return med
+
+    def _check_resolution(self, t: np.ndarray, med: float) -> None:
+        """Enough samples per mean period of each recorded angle."""
         for c in ANGLE_COLUMNS:
             if c in self.columns and np.ptp(self.columns[c]) > 0:
                 tz = _zero_crossing_period(t, self.columns[c])
@@ -267,7 +285,9 @@ class RecordedMotion:
                         f"{self.source}: {c} has a mean period of {tz:.3g} s but is sampled "
                         f"every {med:g} s: too coarse (need {MIN_SAMPLES_PER_PERIOD} samples "
                         f"per period)")
-        object.__setattr__(self, "t", t)
+
+    def _fit(self, t: np.ndarray, med: float) -> None:
+        """The Savitzky-Golay window and the nodes (values, rates, accelerations) per column."""
         periods = [p for p in (self.period,) if p is not None]
         span = self.window if self.window is not None else (
             WINDOW_PER_PERIOD * periods[0] if periods else t[-1] - t[0])

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
@@ -72,31 +73,56 @@ def check_value(name: str, value: Any, label: str) -> Any:
     bad = ConfigError(f"{where}{value!r} is out of range; allowed: {allowed}")
     if value is None:
         return None
-    if kind == "path":
-        if not isinstance(value, (str, Path)) or not str(value).strip():
-            raise bad
-        return str(value)
-    if kind == "choice":
-        if not isinstance(value, str) or value.lower() not in SPECTRA:
-            raise bad
-        return value.lower()
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    checked = _CHECKS[kind](name, value)
+    if checked is _BAD:
         raise bad
-    if kind == "int":
-        if isinstance(value, float) and not value.is_integer():
-            raise bad
-        value = int(value)
-        lo, hi = {"sea_state": (0, 9), "seed": (0, None), "components": (8, 20000)}[name]
-        if value < lo or (hi is not None and value > hi):
-            raise bad
-        return value
-    value = float(value)
-    ok = math.isfinite(value) and {
-        "hs": value > 0, "tp": value > 0, "gamma": 1.0 <= value <= 7.0, "heading": True,
-        "froude_scale": value >= 1.0, "ramp": value >= 0.0}[name]
-    if not ok:
-        raise bad
+    return checked
+
+
+_BAD = object()  # what a check returns for a value out of range
+_INT_RANGES = {"sea_state": (0, 9), "seed": (0, None), "components": (8, 20000)}
+_FLOAT_RANGES: dict[str, Callable[[float], bool]] = {
+    "hs": lambda v: v > 0, "tp": lambda v: v > 0, "gamma": lambda v: 1.0 <= v <= 7.0,
+    "heading": lambda v: True, "froude_scale": lambda v: v >= 1.0, "ramp": lambda v: v >= 0.0}
+
+
+def _check_path(name: str, value: Any) -> Any:
+    if not isinstance(value, (str, Path)) or not str(value).strip():
+        return _BAD
+    return str(value)
+
+
+def _check_choice(name: str, value: Any) -> Any:
+    if not isinstance(value, str) or value.lower() not in SPECTRA:
+        return _BAD
+    return value.lower()
+
+
+def _is_number(value: Any) -> bool:
+    return not isinstance(value, bool) and isinstance(value, numbers.Real)
+
+
+def _check_int(name: str, value: Any) -> Any:
+    if not _is_number(value) or (isinstance(value, float) and not value.is_integer()):
+        return _BAD
+    value = int(value)
+    lo, hi = _INT_RANGES[name]
+    if value < lo or (hi is not None and value > hi):
+        return _BAD
     return value
+
+
+def _check_float(name: str, value: Any) -> Any:
+    if not _is_number(value):
+        return _BAD
+    value = float(value)
+    if not (math.isfinite(value) and _FLOAT_RANGES[name](value)):
+        return _BAD
+    return value
+
+
+_CHECKS: dict[str, Callable[[str, Any], Any]] = {
+    "path": _check_path, "choice": _check_choice, "int": _check_int, "float": _check_float}
 
 
 @dataclass(frozen=True)

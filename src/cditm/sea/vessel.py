@@ -56,8 +56,10 @@ angles are unchanged (ITTC Recommended Procedure 7.5-02-07-03.1 / Froude similar
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -110,6 +112,25 @@ def mean_factor(v: np.ndarray) -> np.ndarray:
 # wave slope coefficient r = 0.73 + 0.6 OG/d; with the centre of gravity OG = 1 m above the
 # waterline and the draught d = 6 m of the parametric vessel, r = 0.83.
 IMO_SLOPE_COEFFICIENT = 0.73 + 0.6 * 1.0 / 6.0
+
+
+def _finite_positive(v: float) -> bool:
+    return math.isfinite(v) and v > 0
+
+
+#: The checks of :class:`ParametricVessel`'s numbers, in order: (field, allowed, message).
+_VESSEL_RULES: tuple[tuple[str, Callable[[float], bool], str], ...] = (
+    ("roll_period", _finite_positive, "must be finite and > 0"),
+    ("pitch_period", _finite_positive, "must be finite and > 0"),
+    ("length", _finite_positive, "must be finite and > 0"),
+    ("beam", _finite_positive, "must be finite and > 0"),
+    ("roll_damping", lambda v: 0 < v <= 2, "must be in (0, 2]"),
+    ("pitch_damping", lambda v: 0 < v <= 2, "must be in (0, 2]"),
+    ("roll_quadratic", lambda v: math.isfinite(v) and 0 <= v <= 100,
+     "/rad must be in [0, 100]"),
+    ("draught", lambda v: math.isfinite(v) and v >= 0, "m must be finite and >= 0"),
+    ("roll_slope", lambda v: 0 < v <= 1.5, "must be in (0, 1.5]"),
+)
 
 
 @dataclass(frozen=True)
@@ -206,23 +227,10 @@ class ParametricVessel:
     draught: float = 6.0
 
     def __post_init__(self) -> None:
-        for name in ("roll_period", "pitch_period", "length", "beam"):
+        for name, allowed, text in _VESSEL_RULES:
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ConfigError(f"vessel {name}={v!r} must be finite and > 0")
-        for name in ("roll_damping", "pitch_damping"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and 0 < v <= 2):
-                raise ConfigError(f"vessel {name}={v!r} must be in (0, 2]")
-        v = self.roll_quadratic
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 100):
-            raise ConfigError(f"vessel roll_quadratic={v!r} /rad must be in [0, 100]")
-        v = self.draught
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-            raise ConfigError(f"vessel draught={v!r} m must be finite and >= 0")
-        v = self.roll_slope
-        if not (isinstance(v, (int, float)) and 0 < v <= 1.5):
-            raise ConfigError(f"vessel roll_slope={v!r} must be in (0, 1.5]")
+            if not (isinstance(v, (int, float)) and allowed(v)):
+                raise ConfigError(f"vessel {name}={v!r} {text}")
 
     @property
     def dofs(self) -> tuple[str, ...]:
@@ -468,32 +476,55 @@ def read_rao_netcdf(path: str | Path) -> RAOTable:
     except (OSError, ValueError, TypeError) as exc:
         raise ConfigError(f"cannot read RAO file {path}: {str(exc).splitlines()[0]}") from None
     with ds:
-        name = next((n for n in ("RAO", "rao") if n in ds.data_vars), None)
-        if name is None:
-            cands = [n for n in ds.data_vars if {"omega", "radiating_dof"} <= set(ds[n].dims)
-                     and "influenced_dof" not in ds[n].dims]
-            if len(cands) != 1:
-                raise ConfigError(
-                    f"{path}: no RAO variable (expected 'RAO' on dimensions omega and "
-                    f"radiating_dof, as cpt.post_pro.rao gives; found "
-                    f"{', '.join(map(str, ds.data_vars)) or 'none'})")
-            name = cands[0]
+        name = _rao_variable(ds, path)
         da = ds[name].load()
     for dim in ("omega", "radiating_dof"):
         if dim not in da.dims:
             raise ConfigError(f"{path}: variable {name} has no dimension {dim!r} "
                               f"(dimensions: {', '.join(map(str, da.dims))})")
+    z = _rao_layout(_complex_rao(da, name, path), name, path)
+    omega, values = _sorted_frequencies(z, name, path)
+    mapped = _capytaine_dofs([str(d) for d in z["radiating_dof"].values], path)
+    curves = {}
+    for j, beta in enumerate(np.asarray(z["wave_direction"].values, dtype=float)):
+        heading = round((-math.degrees(beta)) % 360.0, 9) % 360.0
+        for k, (dof, sign) in enumerate(mapped):
+            h = sign * np.conj(values[:, j, k])
+            curves[(heading, dof)] = RAOCurve(omega, np.abs(h), np.unwrap(np.angle(h)))
+    return RAOTable(curves, source=path.name)
+
+
+def _rao_variable(ds: Any, path: Path) -> str:
+    """The RAO variable of a Capytaine dataset: ``RAO`` (or ``rao``), else the only candidate."""
+    name = next((n for n in ("RAO", "rao") if n in ds.data_vars), None)
+    if name is not None:
+        return name
+    cands = [n for n in ds.data_vars if {"omega", "radiating_dof"} <= set(ds[n].dims)
+             and "influenced_dof" not in ds[n].dims]
+    if len(cands) != 1:
+        raise ConfigError(
+            f"{path}: no RAO variable (expected 'RAO' on dimensions omega and "
+            f"radiating_dof, as cpt.post_pro.rao gives; found "
+            f"{', '.join(map(str, ds.data_vars)) or 'none'})")
+    return cands[0]
+
+
+def _complex_rao(da: Any, name: str, path: Path) -> Any:
+    """The complex RAOs, from a ``complex`` (re, im) dimension or complex values."""
     if "complex" in da.dims:
         parts = [str(c) for c in da["complex"].values]
         if sorted(parts) != ["im", "re"]:
             raise ConfigError(f"{path}: dimension 'complex' of {name} must hold 're' and 'im', "
                               f"not {', '.join(parts)}")
-        z = da.sel(complex="re") + 1j * da.sel(complex="im")
-    elif np.iscomplexobj(da.values):
-        z = da
-    else:
-        raise ConfigError(f"{path}: {name} is real; expected complex values split into a "
-                          f"'complex' dimension (re, im) by separate_complex_values")
+        return da.sel(complex="re") + 1j * da.sel(complex="im")
+    if np.iscomplexobj(da.values):
+        return da
+    raise ConfigError(f"{path}: {name} is real; expected complex values split into a "
+                      f"'complex' dimension (re, im) by separate_complex_values")
+
+
+def _rao_layout(z: Any, name: str, path: Path) -> Any:
+    """``z`` on (omega, wave_direction, radiating_dof), single-valued other dimensions dropped."""
     if "wave_direction" not in z.dims:
         beta = float(z["wave_direction"].values) if "wave_direction" in z.coords else 0.0
         z = z.expand_dims(wave_direction=[beta])
@@ -504,7 +535,11 @@ def read_rao_netcdf(path: str | Path) -> RAOTable:
                           f"select one value (e.g. one water depth or body) first")
     z = z.squeeze([d for d in z.dims if d not in ("omega", "wave_direction",
                                                    "radiating_dof")], drop=True)
-    z = z.transpose("omega", "wave_direction", "radiating_dof")
+    return z.transpose("omega", "wave_direction", "radiating_dof")
+
+
+def _sorted_frequencies(z: Any, name: str, path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """The frequencies (checked, ascending) and the values in their order."""
     omega = np.asarray(z["omega"].values, dtype=float)
     values = np.asarray(z.values)
     if not (np.all(np.isfinite(omega)) and np.all(omega > 0)):
@@ -515,7 +550,11 @@ def read_rao_netcdf(path: str | Path) -> RAOTable:
     omega, values = omega[order], values[order]
     if np.any(np.diff(omega) == 0):
         raise ConfigError(f"{path}: a frequency is repeated in omega")
-    names = [str(d) for d in z["radiating_dof"].values]
+    return omega, values
+
+
+def _capytaine_dofs(names: list[str], path: Path) -> list[tuple[str, float]]:
+    """Capytaine's radiating_dof names mapped to (degree of freedom, sign), each once."""
     mapped = []
     for raw in names:
         key = raw.rsplit("__", 1)[-1].lower()
@@ -526,13 +565,7 @@ def read_rao_netcdf(path: str | Path) -> RAOTable:
     if len({m[0] for m in mapped}) != len(mapped):
         raise ConfigError(f"{path}: a degree of freedom appears twice in radiating_dof "
                           f"({', '.join(names)}): one body only")
-    curves = {}
-    for j, beta in enumerate(np.asarray(z["wave_direction"].values, dtype=float)):
-        heading = round((-math.degrees(beta)) % 360.0, 9) % 360.0
-        for k, (dof, sign) in enumerate(mapped):
-            h = sign * np.conj(values[:, j, k])
-            curves[(heading, dof)] = RAOCurve(omega, np.abs(h), np.unwrap(np.angle(h)))
-    return RAOTable(curves, source=path.name)
+    return mapped
 
 
 def write_rao_csv(vessel: RAOTable | ParametricVessel, path: str | Path,
