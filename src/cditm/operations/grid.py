@@ -95,6 +95,21 @@ class OpsCase:
         return f"{self.cell.key()}|seed={self.seed}"
 
 
+def _checked_laws(laws: tuple[str, ...]) -> tuple[str, ...]:
+    """At least one law, each known and given once."""
+    if not laws:
+        raise ConfigError("--laws: give at least one tension law")
+    for law in laws:
+        if law not in law_names():
+            from cditm.config import unknown_name_message
+
+            raise ConfigError("--laws: " + unknown_name_message(law, law_names(),
+                                                               what="tension law"))
+    if len(set(laws)) != len(laws):
+        raise ConfigError(f"--laws {','.join(laws)}: a law is given twice")
+    return laws
+
+
 @dataclass(frozen=True)
 class OperabilitySpec:
     """What an operability run simulates (module docstring); validated when built.
@@ -148,23 +163,17 @@ class OperabilitySpec:
             if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < lo:
                 opt = "--seeds" if name == "seeds" else "--seed"
                 raise ConfigError(f"{opt} {v!r} is out of range; allowed: an integer >= {lo}")
-        laws = tuple(self.laws)
-        if not laws:
-            raise ConfigError("--laws: give at least one tension law")
-        for law in laws:
-            if law not in law_names():
-                from cditm.config import unknown_name_message
-
-                raise ConfigError("--laws: " + unknown_name_message(law, law_names(),
-                                                                   what="tension law"))
-        if len(set(laws)) != len(laws):
-            raise ConfigError(f"--laws {','.join(laws)}: a law is given twice")
-        object.__setattr__(self, "laws", laws)
+        object.__setattr__(self, "laws", _checked_laws(tuple(self.laws)))
         mechs = tuple(self.mechanisms) or ((self.config.mechanism.kind, self.config.mechanism),)
         labels = [m[0] for m in mechs]
         if len(set(labels)) != len(labels):
             raise ConfigError(f"--mechanisms {','.join(labels)}: a mechanism is given twice")
         object.__setattr__(self, "mechanisms", mechs)
+        self._check_duration()
+        self._check_sea()
+
+    def _check_duration(self) -> None:
+        """A finite duration > 0, a whole multiple of ``sample_dt`` of at least 10 samples."""
         d = self.duration
         if isinstance(d, bool) or not isinstance(d, numbers.Real) or not (
                 math.isfinite(d) and d > 0):
@@ -175,6 +184,9 @@ class OperabilitySpec:
             raise ConfigError(f"--duration {self.duration:g} s is out of range; allowed: a "
                               f"whole multiple of sample_dt={self.sample_dt:g} s, at least 10 "
                               f"samples")
+
+    def _check_sea(self) -> None:
+        """Only the sea settings the grid does not set, and every sea state of the grid."""
         unknown = set(self.sea) - {"spectrum", "gamma", "froude_scale", "rao", "components",
                                    "ramp"}
         if unknown:

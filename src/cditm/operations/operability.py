@@ -95,25 +95,42 @@ def case_statistics(t: np.ndarray, data: dict[str, np.ndarray], statics: Any,
     if h0 > 0:
         out["hoist_daf"] = [float(hoist.max()) / h0, _mpm(tw, hoist, duration) / h0]
     if statics is not None and n_lines:
-        ratio_min, ratio_mpm, t_max, t_mpm = math.inf, math.inf, -math.inf, -math.inf
-        for k in range(n_lines):
-            tk = data[f"T{k + 1}"][valid]
-            fs = float(statics.F_s[k])
-            if fs > 0:
-                ratio_min = min(ratio_min, float(tk.min()) / fs)
-                ratio_mpm = min(ratio_mpm, -_mpm(tw, -tk, duration) / fs)
-            t_max = max(t_max, float(tk.max()))
-            t_mpm = max(t_mpm, _mpm(tw, tk, duration))
-        out["tension_ratio_min"] = [ratio_min, ratio_mpm]
-        out["tagline_tension_max"] = [t_max, t_mpm]
+        out.update(_tension_statistics(tw, data, valid, statics, n_lines, duration))
     if law in WINCH_LAWS and n_lines:
-        for name, prefix, scale in (("winch_torque", "tau", 1.0),
-                                    ("winch_speed", "dq", math.pi / 180.0),
-                                    ("winch_power", "P_winch", 1.0)):
-            peaks = [_two_sided(tw, scale * data[f"{prefix}{k + 1}"][valid], duration)
-                     for k in range(n_lines) if f"{prefix}{k + 1}" in data]
-            if peaks:
-                out[name] = [max(p[0] for p in peaks), max(p[1] for p in peaks)]
+        out.update(_winch_statistics(tw, data, valid, n_lines, duration))
+    return out
+
+
+def _tension_statistics(tw: np.ndarray, data: dict[str, np.ndarray], valid: np.ndarray,
+                        statics: Any, n_lines: int, duration: float) -> dict[str, list[float]]:
+    """Smallest tension / pre-tension ratio and largest tagline tension, with their MPMs."""
+    ratio_min, ratio_mpm, t_max, t_mpm = math.inf, math.inf, -math.inf, -math.inf
+    for k in range(n_lines):
+        tk = data[f"T{k + 1}"][valid]
+        fs = float(statics.F_s[k])
+        if fs > 0:
+            ratio_min = min(ratio_min, float(tk.min()) / fs)
+            ratio_mpm = min(ratio_mpm, -_mpm(tw, -tk, duration) / fs)
+        t_max = max(t_max, float(tk.max()))
+        t_mpm = max(t_mpm, _mpm(tw, tk, duration))
+    return {"tension_ratio_min": [ratio_min, ratio_mpm],
+            "tagline_tension_max": [t_max, t_mpm]}
+
+
+#: The winch criteria: (criterion, output prefix, scale from the output's edge unit).
+WINCH_STATISTICS = (("winch_torque", "tau", 1.0), ("winch_speed", "dq", math.pi / 180.0),
+                    ("winch_power", "P_winch", 1.0))
+
+
+def _winch_statistics(tw: np.ndarray, data: dict[str, np.ndarray], valid: np.ndarray,
+                      n_lines: int, duration: float) -> dict[str, list[float]]:
+    """Largest two-sided winch torque, speed and power over the taglines, with MPMs."""
+    out = {}
+    for name, prefix, scale in WINCH_STATISTICS:
+        peaks = [_two_sided(tw, scale * data[f"{prefix}{k + 1}"][valid], duration)
+                 for k in range(n_lines) if f"{prefix}{k + 1}" in data]
+        if peaks:
+            out[name] = [max(p[0] for p in peaks), max(p[1] for p in peaks)]
     return out
 
 
@@ -173,7 +190,7 @@ def run_cases(spec: OperabilitySpec, store: ResultStore, *, backend: str = "thre
     """
     import os
 
-    from cditm.batch import STATUS_NOT_RUN, simulate_many
+    from cditm.batch import simulate_many
     from cditm.sea.settings import read_vessel
 
     workers = workers or os.cpu_count() or 1
@@ -183,13 +200,7 @@ def run_cases(spec: OperabilitySpec, store: ResultStore, *, backend: str = "thre
     reused = len(cases) - len(todo)
     size = chunk or default_chunk(backend, workers)
     vessel = read_vessel(spec.sea.get("rao"))
-    bar = None
-    if progress or (progress is None and sys.stderr.isatty()):
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(cases), initial=reused, unit="case", file=sys.stderr,
-                   dynamic_ncols=True, desc="operability")
-    window = (spec.settled, spec.t_end)
+    bar = _progress_bar(progress, len(cases), reused)
     computed = 0
     try:
         for start in range(0, len(todo), size):
@@ -199,24 +210,7 @@ def run_cases(spec: OperabilitySpec, store: ResultStore, *, backend: str = "thre
                                backend=backend, workers=min(workers, len(batch))
                                if backend != "dask" else workers,
                                client=client, progress=False, keep_series=True)
-            records = []
-            t = ds["t"].values if "t" in ds.coords else np.zeros(0)
-            names = [n for n in ds.data_vars if ds[n].dims == ("case", "t")]
-            status = ds["status"].values
-            message = ds["message"].values
-            wall = ds["wall_time_s"].values if "wall_time_s" in ds else np.zeros(len(batch))
-            for i, case in enumerate(batch):
-                if int(status[i]) == STATUS_NOT_RUN:
-                    continue
-                if int(status[i]) >= 0 and t.size:
-                    data = {n: ds[n].values[i] for n in names}
-                    stats = case_statistics(t, data, _statics_of(spec, case), window,
-                                            case.cell.law)
-                else:
-                    stats = {"samples": 0}
-                records.append(CaseRecord(case.key, case.cell_index, case.seed,
-                                          int(status[i]), str(message[i]), stats,
-                                          float(wall[i]) if math.isfinite(wall[i]) else 0.0))
+            records = _batch_records(spec, batch, ds)
             store.put_many(records)
             computed += len(records)
             del ds
@@ -230,6 +224,41 @@ def run_cases(spec: OperabilitySpec, store: ResultStore, *, backend: str = "thre
         if bar is not None:
             bar.close()
     return reused, computed
+
+
+def _progress_bar(progress: bool | None, total: int, initial: int) -> Any:
+    """A tqdm bar on stderr when asked for (default: when stderr is a terminal), else None."""
+    if not (progress or (progress is None and sys.stderr.isatty())):
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, unit="case", file=sys.stderr,
+                dynamic_ncols=True, desc="operability")
+
+
+def _batch_records(spec: OperabilitySpec, batch: list[OpsCase], ds: Any) -> list[CaseRecord]:
+    """The store's records of a batch's cases that ran (with their statistics)."""
+    from cditm.batch import STATUS_NOT_RUN
+
+    window = (spec.settled, spec.t_end)
+    records = []
+    t = ds["t"].values if "t" in ds.coords else np.zeros(0)
+    names = [n for n in ds.data_vars if ds[n].dims == ("case", "t")]
+    status = ds["status"].values
+    message = ds["message"].values
+    wall = ds["wall_time_s"].values if "wall_time_s" in ds else np.zeros(len(batch))
+    for i, case in enumerate(batch):
+        if int(status[i]) == STATUS_NOT_RUN:
+            continue
+        if int(status[i]) >= 0 and t.size:
+            data = {n: ds[n].values[i] for n in names}
+            stats = case_statistics(t, data, _statics_of(spec, case), window, case.cell.law)
+        else:
+            stats = {"samples": 0}
+        records.append(CaseRecord(case.key, case.cell_index, case.seed, int(status[i]),
+                                  str(message[i]), stats,
+                                  float(wall[i]) if math.isfinite(wall[i]) else 0.0))
+    return records
 
 
 # ---- 3. judge -------------------------------------------------------------------------------
@@ -269,46 +298,58 @@ def evaluate(spec: OperabilitySpec, criteria: Criteria,
             missing += 1
             continue
         by_cell.setdefault(case.cell_index, []).append(rec)
-    cells = []
-    for index, cell in enumerate(spec.cells()):
-        recs = by_cell.get(index, [])
-        finished = [r for r in recs if r.status == 0]
-        row: dict[str, Any] = {**cell.as_dict(), "variant": cell.variant, "cases": len(recs),
-                               "finished": len(finished)}
-        ok = len(recs) == spec.seeds and len(finished) == len(recs)
-        worst, limiting = 0.0, ""
-        has_lines = cell.law != "none"
-        for name, limit in criteria.limits:
-            c = CATALOGUE[name]
-            if not applies(name, has_lines, cell.law in WINCH_LAWS):
-                row[name] = None
-                row[f"{name}_pass"] = None
-                row[f"{name}_utilisation"] = None
-                continue
-            ext = [r.stats[name][0] for r in finished if name in r.stats]
-            mpm = [r.stats[name][1] for r in finished if name in r.stats]
-            cv = extremes.characteristic_values(ext, mpm, c.kind)
-            value = cv[key]
-            if c.kind == "max":
-                util = value / limit if math.isfinite(value) else math.inf
-            else:
-                util = limit / value if math.isfinite(value) and value > 0 else math.inf
-            row[name] = value
-            row[f"{name}_utilisation"] = util
-            row[f"{name}_pass"] = bool(util <= 1.0)
-            for est, v in cv.items():
-                if est != "n":
-                    row[f"{name}_{est}"] = v
-            if util > worst or not limiting:
-                worst, limiting = util, name
-        if not ok:
-            worst = math.inf
-            limiting = "incomplete" if len(recs) < spec.seeds else "stopped"
-        row["utilisation"] = worst
-        row["limiting"] = limiting
-        row["pass"] = bool(ok and worst <= 1.0)
-        cells.append(row)
+    cells = [_cell_row(spec, criteria, key, cell, by_cell.get(index, []))
+             for index, cell in enumerate(spec.cells())]
     return Evaluation(cells, limits_table(cells), missing)
+
+
+def _cell_row(spec: OperabilitySpec, criteria: Criteria, key: str, cell: Any,
+              recs: list[CaseRecord]) -> dict[str, Any]:
+    """One cell's row of :attr:`Evaluation.cells`: every criterion, then the verdict."""
+    finished = [r for r in recs if r.status == 0]
+    row: dict[str, Any] = {**cell.as_dict(), "variant": cell.variant, "cases": len(recs),
+                           "finished": len(finished)}
+    ok = len(recs) == spec.seeds and len(finished) == len(recs)
+    worst, limiting = 0.0, ""
+    has_lines = cell.law != "none"
+    for name, limit in criteria.limits:
+        if not applies(name, has_lines, cell.law in WINCH_LAWS):
+            row[name] = None
+            row[f"{name}_pass"] = None
+            row[f"{name}_utilisation"] = None
+            continue
+        util = _judge(row, name, limit, finished, key)
+        if util > worst or not limiting:
+            worst, limiting = util, name
+    if not ok:
+        worst = math.inf
+        limiting = "incomplete" if len(recs) < spec.seeds else "stopped"
+    row["utilisation"] = worst
+    row["limiting"] = limiting
+    row["pass"] = bool(ok and worst <= 1.0)
+    return row
+
+
+def _judge(row: dict[str, Any], name: str, limit: float, finished: list[CaseRecord],
+           key: str) -> float:
+    """Criterion ``name`` of a cell into ``row`` (value, utilisation, verdict, estimators);
+    returns the utilisation."""
+    c = CATALOGUE[name]
+    ext = [r.stats[name][0] for r in finished if name in r.stats]
+    mpm = [r.stats[name][1] for r in finished if name in r.stats]
+    cv = extremes.characteristic_values(ext, mpm, c.kind)
+    value = cv[key]
+    if c.kind == "max":
+        util = value / limit if math.isfinite(value) else math.inf
+    else:
+        util = limit / value if math.isfinite(value) and value > 0 else math.inf
+    row[name] = value
+    row[f"{name}_utilisation"] = util
+    row[f"{name}_pass"] = bool(util <= 1.0)
+    for est, v in cv.items():
+        if est != "n":
+            row[f"{name}_{est}"] = v
+    return util
 
 
 def limits_table(cells: list[dict[str, Any]]) -> list[dict[str, Any]]:

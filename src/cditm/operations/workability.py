@@ -101,16 +101,7 @@ def read_scatter(source: str | Path) -> ScatterDiagram:
     ``hs_m,tp_s,occurrences``) and one row per non-empty cell. Bad files get one line naming
     the row.
     """
-    if str(source) == NORTH_ATLANTIC:
-        text = resources.files("cditm.operations").joinpath("data", _DATA).read_text("utf-8")
-        where = f"{NORTH_ATLANTIC} ({_DATA})"
-    else:
-        path = Path(source)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise ConfigError(f"--scatter {str(path)!r}: cannot read it ({exc})") from None
-        where = str(path)
+    text, where = _scatter_text(source)
     comments, rows = [], []
     header: list[str] | None = None
     for number, line in enumerate(text.splitlines(), 1):
@@ -121,25 +112,48 @@ def read_scatter(source: str | Path) -> ScatterDiagram:
             continue
         cells = [c.strip() for c in line.split(",")]
         if header is None:
-            header = cells
-            if len(cells) != 3 or cells[0] != "hs_m" or cells[1] not in ("tz_s", "tp_s") \
-                    or cells[2] != "occurrences":
-                raise ConfigError(f"--scatter {where}: line {number}: expected the header "
-                                  f"hs_m,tz_s,occurrences (or hs_m,tp_s,occurrences)")
+            header = _scatter_header(cells, where, number)
             continue
-        try:
-            hs, period, weight = (float(c) for c in cells)
-        except ValueError:
-            raise ConfigError(f"--scatter {where}: line {number}: expected three numbers, "
-                              f"got {line!r}") from None
-        if not (hs > 0 and period > 0 and weight >= 0 and math.isfinite(hs + period + weight)):
-            raise ConfigError(f"--scatter {where}: line {number}: hs_m and the period must be "
-                              f"> 0 and occurrences >= 0, got {line!r}")
-        rows.append((hs, period, weight))
+        rows.append(_scatter_row(cells, line, where, number))
     if header is None or not rows or sum(r[2] for r in rows) <= 0:
         raise ConfigError(f"--scatter {where}: no sea state with occurrences > 0")
     a = np.array(rows)
     return ScatterDiagram(a[:, 0], a[:, 1], a[:, 2], header[1][:2], " ".join(comments))
+
+
+def _scatter_text(source: str | Path) -> tuple[str, str]:
+    """The text of the scatter diagram and its name for messages."""
+    if str(source) == NORTH_ATLANTIC:
+        text = resources.files("cditm.operations").joinpath("data", _DATA).read_text("utf-8")
+        return text, f"{NORTH_ATLANTIC} ({_DATA})"
+    path = Path(source)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"--scatter {str(path)!r}: cannot read it ({exc})") from None
+    return text, str(path)
+
+
+def _scatter_header(cells: list[str], where: str, number: int) -> list[str]:
+    if len(cells) != 3 or cells[0] != "hs_m" or cells[1] not in ("tz_s", "tp_s") \
+            or cells[2] != "occurrences":
+        raise ConfigError(f"--scatter {where}: line {number}: expected the header "
+                          f"hs_m,tz_s,occurrences (or hs_m,tp_s,occurrences)")
+    return cells
+
+
+def _scatter_row(cells: list[str], line: str, where: str, number: int
+                 ) -> tuple[float, float, float]:
+    """One sea state: Hs [m], period [s] and occurrences, checked."""
+    try:
+        hs, period, weight = (float(c) for c in cells)
+    except ValueError:
+        raise ConfigError(f"--scatter {where}: line {number}: expected three numbers, "
+                          f"got {line!r}") from None
+    if not (hs > 0 and period > 0 and weight >= 0 and math.isfinite(hs + period + weight)):
+        raise ConfigError(f"--scatter {where}: line {number}: hs_m and the period must be "
+                          f"> 0 and occurrences >= 0, got {line!r}")
+    return hs, period, weight
 
 
 def workability(limits: list[dict[str, Any]], scatter: ScatterDiagram,
