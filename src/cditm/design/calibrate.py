@@ -101,18 +101,11 @@ def calibrate(measured: dict[str, np.ndarray], config: Config, law: str, fit: li
         Ship motion (default: the configuration's regular motion).
     """
     from scipy.optimize import least_squares
-    from scipy.stats import t as student_t
 
     from cditm.excitation import RegularMotion
-    from cditm.simulate import simulate
 
     t = np.asarray(measured["t"], dtype=float)
-    signals = signals or [s for s in SIGNALS if s in measured]
-    for s in signals:
-        if s not in SIGNALS:
-            raise ConfigError("--signals: " + unknown_name_message(s, SIGNALS, "signal"))
-        if s not in measured:
-            raise ConfigError(f"--signals: the record has no column {s}")
+    signals = _fitted_signals(measured, signals)
     excitation = excitation or RegularMotion.from_config(config)
     period = float(excitation.period or 6.0)
     params = fit_parameters(fit, config, period)
@@ -121,33 +114,89 @@ def calibrate(measured: dict[str, np.ndarray], config: Config, law: str, fit: li
     if sel.sum() < len(params) + 4:
         raise ConfigError(f"the record has {int(sel.sum())} samples after window_start="
                           f"{w0:g} s; the fit needs more than the {len(params)} parameters")
-    tm = t[sel]
-    scale = {s: float(np.std(measured[s][sel])) or 1.0 for s in signals}
-    lag_bound = max(abs(p.hi) for p in params if p.name == LAG) if any(
-        p.name == LAG for p in params) else 0.0
-    t_end = float(t[-1]) + lag_bound + 0.05
-    runs = {"n": 0}
+    lag_bound = max((abs(p.hi) for p in params if p.name == LAG), default=0.0)
+    problem = _Residuals(measured, config, law, params, signals, sel, excitation,
+                         float(t[-1]) + lag_bound + 0.05)
+    x0 = np.array([min(max(p.start, p.lo), p.hi) for p in params])
+    sol = least_squares(problem, x0, bounds=([p.lo for p in params], [p.hi for p in params]),
+                        diff_step=DIFF_STEP, x_scale="jac", method="trf")
+    m = sol.fun.size
+    dof, q, cov, se = _intervals(sol, len(params))
+    start_res = problem(x0)
+    cfg_fit, _ = problem.split(sol.x)
+    return {
+        "law": law, "fit": _fitted(params, sol, se, q), "signals": problem.per_signal(sol.fun),
+        "window_s": [w0, float(t[-1])],
+        "samples": int(problem.tm.size), "residuals": int(m), "dof": int(dof),
+        "cost": float(sol.cost), "cost_start": float(0.5 * np.sum(start_res ** 2)),
+        "rms_normalised": float(np.sqrt(2.0 * sol.cost / m)),
+        "correlation": _correlation(cov, len(params)), "runs": problem.runs, "optimizer": {
+            "method": "trf", "status": int(sol.status), "message": str(sol.message),
+            "nfev": int(sol.nfev)},
+        "config": cfg_fit,
+    }
 
-    def split(x: np.ndarray) -> tuple[Config, float]:
-        changes = {p.name: float(v) for p, v in zip(params, x, strict=True) if p.name != LAG}
-        lag = next((float(v) for p, v in zip(params, x, strict=True) if p.name == LAG), 0.0)
-        return (config.replace(**changes) if changes else config), lag
 
-    def residuals(x: np.ndarray) -> np.ndarray:
-        cfg, lag = split(x)
-        runs["n"] += 1
-        r = simulate(cfg, law=law, t_end=t_end, excitation=excitation)
+def _fitted_signals(measured: dict[str, np.ndarray], signals: list[str] | None) -> list[str]:
+    """The signals to fit (default every one of :data:`SIGNALS` in the record), checked."""
+    signals = signals or [s for s in SIGNALS if s in measured]
+    for s in signals:
+        if s not in SIGNALS:
+            raise ConfigError("--signals: " + unknown_name_message(s, SIGNALS, "signal"))
+        if s not in measured:
+            raise ConfigError(f"--signals: the record has no column {s}")
+    return signals
+
+
+class _Residuals:
+    """The normalised residuals r(p) of the fitted window (module docstring), counting runs."""
+
+    def __init__(self, measured: dict[str, np.ndarray], config: Config, law: str,
+                 params: list[FitParameter], signals: list[str], sel: np.ndarray,
+                 excitation: Any, t_end: float) -> None:
+        self.measured, self.config, self.law = measured, config, law
+        self.params, self.signals, self.sel = params, signals, sel
+        self.excitation, self.t_end = excitation, t_end
+        self.tm = np.asarray(measured["t"], dtype=float)[sel]
+        self.scale = {s: float(np.std(measured[s][sel])) or 1.0 for s in signals}
+        self.runs = 0
+
+    def split(self, x: np.ndarray) -> tuple[Config, float]:
+        """The configuration and the lag [s] of the parameter vector ``x``."""
+        pairs = list(zip(self.params, x, strict=True))
+        changes = {p.name: float(v) for p, v in pairs if p.name != LAG}
+        lag = next((float(v) for p, v in pairs if p.name == LAG), 0.0)
+        return (self.config.replace(**changes) if changes else self.config), lag
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        from cditm.simulate import simulate
+
+        cfg, lag = self.split(x)
+        self.runs += 1
+        r = simulate(cfg, law=self.law, t_end=self.t_end, excitation=self.excitation)
         if not r.success:
-            return np.full(len(signals) * tm.size, 1e3)
-        parts = [(measured[s][sel] - np.interp(tm - lag, r.t, r[s])) / scale[s]
-                 for s in signals]
+            return np.full(len(self.signals) * self.tm.size, 1e3)
+        parts = [(self.measured[s][self.sel] - np.interp(self.tm - lag, r.t, r[s]))
+                 / self.scale[s] for s in self.signals]
         return np.concatenate(parts)
 
-    x0 = np.array([min(max(p.start, p.lo), p.hi) for p in params])
-    sol = least_squares(residuals, x0, bounds=([p.lo for p in params], [p.hi for p in params]),
-                        diff_step=DIFF_STEP, x_scale="jac", method="trf")
-    m, n = sol.fun.size, len(params)
-    dof = max(m - n, 1)
+    def per_signal(self, res: np.ndarray) -> dict[str, dict[str, Any]]:
+        """RMS and mean absolute residual of each signal, in its own unit."""
+        n = self.tm.size
+        out = {}
+        for j, s in enumerate(self.signals):
+            part = res[j * n:(j + 1) * n] * self.scale[s]
+            out[s] = {"rms": float(np.sqrt(np.mean(part ** 2))),
+                      "mean_abs": float(np.mean(np.abs(part))),
+                      "unit": "deg" if s.startswith("psi") else "N"}
+        return out
+
+
+def _intervals(sol: Any, n: int) -> tuple[int, float, np.ndarray | None, np.ndarray]:
+    """Degrees of freedom, Student's 97.5 % quantile, covariance and standard errors."""
+    from scipy.stats import t as student_t
+
+    dof = max(sol.fun.size - n, 1)
     s2 = 2.0 * sol.cost / dof
     jtj = sol.jac.T @ sol.jac
     try:
@@ -155,7 +204,12 @@ def calibrate(measured: dict[str, np.ndarray], config: Config, law: str, fit: li
         se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     except np.linalg.LinAlgError:
         cov, se = None, np.full(n, math.inf)
-    q = float(student_t.ppf(0.975, dof))
+    return dof, float(student_t.ppf(0.975, dof)), cov, se
+
+
+def _fitted(params: list[FitParameter], sol: Any, se: np.ndarray, q: float
+            ) -> dict[str, dict[str, Any]]:
+    """Each parameter's value, start, standard error, 95 % interval and bounds."""
     fitted = {}
     for k, p in enumerate(params):
         v = float(sol.x[k])
@@ -163,26 +217,11 @@ def calibrate(measured: dict[str, np.ndarray], config: Config, law: str, fit: li
                           "ci95": [v - q * float(se[k]), v + q * float(se[k])],
                           "bounds": [p.lo, p.hi], "at_bound": bool(sol.active_mask[k] != 0),
                           "unit": "s" if p.name == LAG else SPECS[p.name].unit}
-    corr = None
-    if cov is not None and n > 1:
-        d = np.sqrt(np.diag(cov))
-        corr = (cov / np.outer(d, d)).tolist()
-    res = sol.fun
-    per_signal = {}
-    for j, s in enumerate(signals):
-        part = res[j * tm.size:(j + 1) * tm.size] * scale[s]
-        per_signal[s] = {"rms": float(np.sqrt(np.mean(part ** 2))),
-                         "mean_abs": float(np.mean(np.abs(part))),
-                         "unit": "deg" if s.startswith("psi") else "N"}
-    start_res = residuals(x0)
-    cfg_fit, _ = split(sol.x)
-    return {
-        "law": law, "fit": fitted, "signals": per_signal, "window_s": [w0, float(t[-1])],
-        "samples": int(tm.size), "residuals": int(m), "dof": int(dof),
-        "cost": float(sol.cost), "cost_start": float(0.5 * np.sum(start_res ** 2)),
-        "rms_normalised": float(np.sqrt(2.0 * sol.cost / m)),
-        "correlation": corr, "runs": runs["n"], "optimizer": {
-            "method": "trf", "status": int(sol.status), "message": str(sol.message),
-            "nfev": int(sol.nfev)},
-        "config": cfg_fit,
-    }
+    return fitted
+
+
+def _correlation(cov: np.ndarray | None, n: int) -> list[list[float]] | None:
+    if cov is None or n <= 1:
+        return None
+    d = np.sqrt(np.diag(cov))
+    return (cov / np.outer(d, d)).tolist()

@@ -130,46 +130,63 @@ class Evaluator:
 
     def evaluate(self, x: np.ndarray) -> Batch:
         """Evaluate the designs ``x`` (shape (n, d)) in one batch."""
-        from cditm.frames import resolve_mechanism
-        from cditm.statics import solve_statics
-
         spec = self.spec
         x = np.atleast_2d(np.asarray(x, dtype=float))
         n, n_s, k = x.shape[0], len(spec.scenarios), len(self.metrics)
         status = np.zeros(n, dtype=np.int64)
+        configs, lines = self._designs(x, status)
+        good = [i for i in range(n) if status[i] == STATUS_OK]
+        rows, bases = self._rows([configs[i] for i in good])
+        values = np.full((n, n_s, k), math.nan)
+        for p, i in enumerate(good):
+            for j in range(n_s):
+                row, base = rows[p * n_s + j], bases[p * n_s + j]
+                if row is None or (self.needs_baseline and base is None):
+                    status[i] = STATUS_FAILED
+                    continue
+                values[i, j] = self._metric_values(row, base, lines[i])
+        return self._judge(x, values, status)
+
+    def _rows(self, configs: list[Any]) -> tuple[list[Any], list[Any]]:
+        """The metric rows of every (design, scenario) of ``configs`` and of its baseline
+        without taglines (the design's own, the shared one of the base design, or None)."""
+        spec, n_s = self.spec, len(self.spec.scenarios)
+        cases = [self._scenario_case(c, j, spec.law) for c in configs for j in range(n_s)]
+        own_base = self.needs_baseline and not self.shared_baseline
+        if own_base:
+            cases += [self._scenario_case(c, j, "none") for c in configs for j in range(n_s)]
+        shared = self.baseline_rows() if self.needs_baseline and self.shared_baseline else None
+        rows = self._run(cases)
+        if own_base:  # the designs' own runs without taglines follow theirs, in the same order
+            return rows, rows[len(configs) * n_s:]
+        return rows, [shared[j] if shared is not None else None
+                      for _ in configs for j in range(n_s)]
+
+    def _designs(self, x: np.ndarray, status: np.ndarray
+                 ) -> tuple[list[Any], list[tuple[np.ndarray, tuple[str, ...]]]]:
+        """The configuration, pre-tensions and tagline names of each design; a design that
+        is not valid gets :data:`STATUS_BAD_CONFIG` in ``status``."""
+        from cditm.frames import resolve_mechanism
+        from cditm.statics import solve_statics
+
+        n = x.shape[0]
         configs: list[Any] = [None] * n
         lines: list[tuple[np.ndarray, tuple[str, ...]]] = [(np.zeros(0), ())] * n
         for i in range(n):
             try:
-                cfg = spec.design(x[i])
+                cfg = self.spec.design(x[i])
                 st = solve_statics(cfg) if cfg.mechanism.n_lines else None
                 configs[i] = cfg
                 lines[i] = (st.F_s if st is not None else np.zeros(0), resolve_mechanism(cfg).names)
             except CditmError:
                 status[i] = STATUS_BAD_CONFIG
-        good = [i for i in range(n) if status[i] == STATUS_OK]
-        cases = [self._scenario_case(configs[i], j, spec.law) for i in good for j in range(n_s)]
-        own_base = self.needs_baseline and not self.shared_baseline
-        if own_base:
-            cases += [self._scenario_case(configs[i], j, "none") for i in good
-                      for j in range(n_s)]
-        shared = self.baseline_rows() if self.needs_baseline and self.shared_baseline else None
-        rows = self._run(cases)
-        values = np.full((n, n_s, k), math.nan)
-        for p, i in enumerate(good):
-            for j in range(n_s):
-                row = rows[p * n_s + j]
-                if own_base:
-                    base = rows[(len(good) + p) * n_s + j]
-                else:
-                    base = shared[j] if shared is not None else None
-                if row is None or (self.needs_baseline and base is None):
-                    status[i] = STATUS_FAILED
-                    continue
-                f_s, names = lines[i]
-                for q, metric in enumerate(self.metrics):
-                    values[i, j, q] = O.metric_value(metric, row, base, f_s, names)
-        return self._judge(x, values, status)
+        return configs, lines
+
+    def _metric_values(self, row: dict[str, float], base: dict[str, float] | None,
+                       lines: tuple[np.ndarray, tuple[str, ...]]) -> list[float]:
+        """The design metrics of one scenario's run (and its baseline without taglines)."""
+        f_s, names = lines
+        return [O.metric_value(metric, row, base, f_s, names) for metric in self.metrics]
 
     def _judge(self, x: np.ndarray, values: np.ndarray, status: np.ndarray) -> Batch:
         spec = self.spec

@@ -35,22 +35,33 @@ def config_toml(config: Config, run: dict[str, Any] | None = None,
     """TOML text of ``config`` (sections as in ``examples/table1.toml``) and ``[run]``."""
     lines = [f"# {c}" if c else "#" for c in (comments or [])]
     for section in SECTIONS:
-        entries = [(p.name, getattr(config, p.name)) for p in PARAMS if p.section == section]
-        entries = [(n, v) for n, v in entries if v is not None]
-        if not entries:
-            continue
-        lines += ["", f"[{section}]"] + [f"{n} = {_value(v)}" for n, v in entries]
-    mech = config.mechanism.as_dict()
-    if mech != {"kind": "cditm"}:
-        lines += ["", "[mechanism]"]
-        lines += [f"{k} = {_value(v)}" for k, v in mech.items() if k != "tagline"]
-        for t in mech.get("tagline", []):
-            lines += ["", "[[mechanism.tagline]]"]
-            lines += [f"{k} = {_value(v)}" for k, v in t.items()]
+        lines += _section_lines(config, section)
+    lines += _mechanism_lines(config.mechanism.as_dict())
     if run:
         lines += ["", "[run]"]
         lines += [f"{k} = {_value(v)}" for k, v in run.items() if v is not None]
     return "\n".join(lines).lstrip("\n") + "\n"
+
+
+def _section_lines(config: Config, section: str) -> list[str]:
+    """``[section]`` and its parameters that are set (none: no lines)."""
+    entries = [(p.name, getattr(config, p.name)) for p in PARAMS if p.section == section]
+    entries = [(n, v) for n, v in entries if v is not None]
+    if not entries:
+        return []
+    return ["", f"[{section}]"] + [f"{n} = {_value(v)}" for n, v in entries]
+
+
+def _mechanism_lines(mech: dict[str, Any]) -> list[str]:
+    """``[mechanism]`` and its taglines, unless it is the default CDITM."""
+    if mech == {"kind": "cditm"}:
+        return []
+    lines = ["", "[mechanism]"]
+    lines += [f"{k} = {_value(v)}" for k, v in mech.items() if k != "tagline"]
+    for t in mech.get("tagline", []):
+        lines += ["", "[[mechanism.tagline]]"]
+        lines += [f"{k} = {_value(v)}" for k, v in t.items()]
+    return lines
 
 
 def write_config_toml(path: str | Path, config: Config, run: dict[str, Any] | None = None,

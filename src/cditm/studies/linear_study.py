@@ -106,13 +106,7 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
            f"s. Free pendulum: period {free_t:.4f} s (2 pi sqrt(L_PD / g)), undamped.", "",
            "| case | natural period [s] | damped period [s] | damping ratio | damped period "
            "growth |", "|---|---|---|---|---|"]
-    for row in study["modes"]:
-        damped = "none (overdamped)" if row["damped_period_s"] is None else \
-            f"{row['damped_period_s']:.4f}"
-        growth = "no swing period" if row["damped_growth"] is None else \
-            _pct(row["damped_growth"])
-        out.append(f"| with CDITM, {row['case']} | {row['natural_period_s']:.4f} | {damped} | "
-                   f"{row['damping_ratio']:.3f} | {growth} |")
+    out += [_mode_row(row) for row in study["modes"]]
     out += ["", f"- Swing period from the modes: **{study['period_verdict']}** (rule: the "
             f"damped in-plane period grows by more than {_pct(study['min_growth'])} at 4 and 8 "
             "deg roll). At infinitesimal motion the damper (c_damp = "
@@ -132,6 +126,23 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
         amp = "infinitesimal" if row["roll_deg"] is None else f"{row['roll_deg']:g} deg"
         out.append(f"| {amp} | {row['psi_i']:.3f} | {_pct(row['reduction'])} | "
                    f"{row['psi_i_inertial']:.3f} | {_pct(row['reduction_inertial'])} |")
+    out += _saturation_lines(study)
+    out += [f"![RAO with and without CDITM]({figure})", ""]
+    return out
+
+
+def _mode_row(row: dict[str, Any]) -> str:
+    """One row of the modes table."""
+    damped = "none (overdamped)" if row["damped_period_s"] is None else \
+        f"{row['damped_period_s']:.4f}"
+    growth = "no swing period" if row["damped_growth"] is None else \
+        _pct(row["damped_growth"])
+    return (f"| with CDITM, {row['case']} | {row['natural_period_s']:.4f} | {damped} | "
+            f"{row['damping_ratio']:.3f} | {growth} |")
+
+
+def _saturation_lines(study: dict[str, Any]) -> list[str]:
+    """Why the paper's reduction does not appear at Table 1: the band saturates."""
     small = study["reductions"][0]["reduction"]
     big = [r for r in study["reductions"] if r["roll_deg"] in ROLLS]
     onset = ", ".join(f"{name}: {v:.3g} deg" for name, v in zip(
@@ -139,7 +150,7 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
     gain_text = "; ".join(
         f"{roll:g} deg: " + ", ".join(f"{g / study['c_damp']:.0%}" for g in gains)
         for roll, gains in study["gains"].items())
-    out += ["", f"- Why the paper's {_pct(study['threshold'])} does not appear at Table 1: the "
+    return ["", f"- Why the paper's {_pct(study['threshold'])} does not appear at Table 1: the "
             f"reduction is {_pct(small)} for infinitesimal roll "
             f"({'above' if small > study['threshold'] else 'below'} the paper's figure), but "
             f"the band +-delta (delta = {', '.join(f'{d:.3g}' for d in study['delta_N'])} N) "
@@ -148,9 +159,7 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
             f"most delta, the equivalent damper gain falls to a fraction of c_damp "
             f"({gain_text}, taglines {', '.join(study['tagline_names'])}) and the reduction "
             "drops to " + ", ".join(f"{_pct(r['reduction'])} at {r['roll_deg']:g} deg"
-                                     for r in big) + ".", "",
-            f"![RAO with and without CDITM]({figure})", ""]
-    return out
+                                     for r in big) + ".", ""]
 
 
 def add_to_report(md: str, study: dict[str, Any], figure: str) -> str:

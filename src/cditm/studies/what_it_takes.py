@@ -115,19 +115,32 @@ def run_study(workers: int | None = None, progress: bool | None = None) -> dict[
         if lab["kind"] == "front":
             points.setdefault((lab["geometry"], lab["law"], lab["roll"]), []).append(p)
         else:
-            entry = winch.setdefault(lab["law"], {"ideal": None, "winch": None})
-            cur = entry[lab["kind"]]
-            if cur is None or p["reduction"] > cur["reduction"]:
-                entry[lab["kind"]] = p
+            _keep_best(winch.setdefault(lab["law"], {"ideal": None, "winch": None}),
+                       lab["kind"], p)
     fronts = {key: _front(pts) for key, pts in points.items()}
+    return {"fronts": fronts, "least": _least_effort(points), "winch": winch,
+            "n_cases": len(items), "without_peak_deg": without,
+            "wall_time_s": float(ds.attrs["wall_time_s"])}
+
+
+def _keep_best(entry: dict[str, Any], kind: str, p: dict[str, Any]) -> None:
+    """``entry[kind]``: the point of larger reduction of the one there and ``p``."""
+    cur = entry[kind]
+    if cur is None or p["reduction"] > cur["reduction"]:
+        entry[kind] = p
+
+
+def _least_effort(points: dict[tuple[str, str, float], list[dict[str, Any]]]
+                  ) -> dict[tuple[str, str], dict[str, Any] | None]:
+    """Per geometry and law, the design reaching the threshold at 8 deg roll without slack
+    with the smallest maximum tension (None: not reached)."""
     least: dict[tuple[str, str], dict[str, Any] | None] = {}
     for g in GEOMETRIES:
         for law in LAWS:
             reach = [p for p in points[(g, law, 8.0)] if p["no_slack"]
                      and p["reduction"] >= THRESHOLD]
             least[(g, law)] = min(reach, key=lambda p: p["max_tension"]) if reach else None
-    return {"fronts": fronts, "least": least, "winch": winch, "n_cases": len(items),
-            "without_peak_deg": without, "wall_time_s": float(ds.attrs["wall_time_s"])}
+    return least
 
 
 def _pct(x: float) -> str:
