@@ -640,36 +640,11 @@ def swing_modes(a: np.ndarray) -> list[Mode]:
     pendulum's two planes) are split along the planes first.
     """
     lam, vec = np.linalg.eig(a)
-    vec = _split_repeated(lam, vec)
-    try:
-        left = np.linalg.inv(vec)
-    except np.linalg.LinAlgError:  # defective: fall back to the right vectors' shape
-        left = np.conj(vec).T
-    part = np.abs(left.T * vec)  # part[state, eigenvalue]
-    part = part / np.maximum(part.sum(axis=0, keepdims=True), 1e-300)
-    share_i, share_o = part[[0, 2]].sum(axis=0), part[[1, 3]].sum(axis=0)
-    groups = _conjugate_groups(lam)
-    planes: dict[str, list[tuple[float, list[int]]]] = {"in-plane": [], "out-of-plane": [],
-                                                       "law": []}
-    for g in groups:
-        si, so = float(share_i[g].mean()), float(share_o[g].mean())
-        if si + so < 0.1:
-            planes["law"].append((1.0 - si - so, g))
-        elif si >= so:
-            planes["in-plane"].append((si, g))
-        else:
-            planes["out-of-plane"].append((so, g))
+    planes = _groups_by_plane(lam, _split_repeated(lam, vec))
     modes, rest = [], []
     for name in ("in-plane", "out-of-plane"):
         cands = sorted(planes[name], key=lambda c: -c[0])
-        pairs = [c for c in cands if len(c[1]) == 2]
-        reals = [c for c in cands if len(c[1]) == 1]
-        if pairs:
-            primary = [pairs[0]]
-        elif len(reals) >= 2:
-            primary = reals[:2]
-        else:
-            primary = reals[:1]
+        primary = _primary(cands)
         if primary:
             idx = [i for _, g in primary for i in g]
             modes.append(_mode(name, lam[idx], float(np.mean([c[0] for c in primary]))))
@@ -678,6 +653,40 @@ def swing_modes(a: np.ndarray) -> list[Mode]:
     for name, (share, g) in rest:
         modes.append(_mode(name, lam[g], share))
     return modes
+
+
+def _groups_by_plane(lam: np.ndarray, vec: np.ndarray
+                     ) -> dict[str, list[tuple[float, list[int]]]]:
+    """The eigenvalue groups of each swing plane (and the law), with their shares."""
+    try:
+        left = np.linalg.inv(vec)
+    except np.linalg.LinAlgError:  # defective: fall back to the right vectors' shape
+        left = np.conj(vec).T
+    part = np.abs(left.T * vec)  # part[state, eigenvalue]
+    part = part / np.maximum(part.sum(axis=0, keepdims=True), 1e-300)
+    share_i, share_o = part[[0, 2]].sum(axis=0), part[[1, 3]].sum(axis=0)
+    planes: dict[str, list[tuple[float, list[int]]]] = {"in-plane": [], "out-of-plane": [],
+                                                       "law": []}
+    for g in _conjugate_groups(lam):
+        si, so = float(share_i[g].mean()), float(share_o[g].mean())
+        if si + so < 0.1:
+            planes["law"].append((1.0 - si - so, g))
+        elif si >= so:
+            planes["in-plane"].append((si, g))
+        else:
+            planes["out-of-plane"].append((so, g))
+    return planes
+
+
+def _primary(cands: list[tuple[float, list[int]]]) -> list[tuple[float, list[int]]]:
+    """A plane's primary mode: its complex pair of largest share, else two real eigenvalues."""
+    pairs = [c for c in cands if len(c[1]) == 2]
+    reals = [c for c in cands if len(c[1]) == 1]
+    if pairs:
+        return [pairs[0]]
+    if len(reals) >= 2:
+        return reals[:2]
+    return reals[:1]
 
 
 def _conjugate_groups(lam: np.ndarray) -> list[list[int]]:

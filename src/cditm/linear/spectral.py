@@ -142,14 +142,73 @@ def sea_response(sea: SeaSpec, config: Config | None = None, law: str | TensionL
     rows = model.output_index(outputs)
     names = tuple(model.outputs[i] for i in rows)
     vessel = vessel or ParametricVessel()
-    heading = sea.heading
-    if heading is None:
-        heading = vessel.default_heading() if isinstance(vessel, RAOTable) else None
-        heading = 90.0 if heading is None else heading
+    heading = _heading(sea, vessel)
     lam = sea.froude_scale
     w_lo, w_hi = spectra.energy_band(sea.hs, sea.tp, sea.gamma_used)
     w_full = np.linspace(w_lo, w_hi, int(n_omega))
     s_wave = sea.density(w_full)
+    raos = _vessel_raos(sea, vessel, w_full, heading)
+    w_model = w_full * math.sqrt(lam)
+    _check_damped(model, float(w_model[0]), float(w_model[-1]))
+    active = [d for d in INPUTS if d in raos and np.any(raos[d] != 0)] or [INPUTS[0]]
+    split = describing.require_split(model, "a sea state") if linearise_band else None
+    gains = rate = np.zeros(0)
+    iterations = 0
+    if split is not None:
+        gains, rate, iterations = _band_gains(split, active, raos, w_model, w_full, s_wave)
+        model = split.model(gains, model.law)
+    units, density_full = _output_density(model, names, rows, raos, active, w_model, s_wave)
+    m0, tz, tau, mpm = _moments(density_full, w_full, lam, duration)
+    ship = _ship_significant(raos, s_wave, w_full)
+    desc = {"hs_m": sea.hs, "tp_s": sea.tp, "sea_state": sea.sea_state, "spectrum": sea.spectrum,
+            "gamma": sea.gamma_used, "heading_deg": float(heading), "froude_scale": lam,
+            "law": model.law, "mechanism": model.mechanism, **vessel.describe()}
+    return SeaResponse(names, units, w_model, density_full / math.sqrt(lam), m0, tz,
+                       2.0 * np.sqrt(m0), mpm, tau, ship, gains, rate, iterations, desc)
+
+
+def _output_density(model: LinearModel, names: tuple[str, ...], rows: list[int],
+                    raos: dict[str, np.ndarray], active: list[str], w_model: np.ndarray,
+                    s_wave: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
+    """The outputs' units (deg or N) and response spectra per full-scale rad/s."""
+    h = sum(model.frequency_response(w_model, d, names) * raos[d][:, None] for d in active)
+    units = tuple("N" if model.output_units[i] == "N" else "deg" for i in rows)
+    scale = np.array([1.0 if u == "N" else DEG for u in units])
+    return units, np.abs(h * scale) ** 2 * s_wave[:, None]
+
+
+def _moments(density_full: np.ndarray, w_full: np.ndarray, lam: float, duration: float
+             ) -> tuple[np.ndarray, np.ndarray, float, np.ndarray]:
+    """Zeroth moment, zero-upcrossing period [s] (model scale), the model-scale duration [s]
+    and the most probable maximum of each output's response spectrum."""
+    m0 = np.trapezoid(density_full, w_full, axis=0)
+    m2 = lam * np.trapezoid(w_full[:, None] ** 2 * density_full, w_full, axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tz = 2.0 * math.pi * np.sqrt(m0 / m2)
+        tau = duration / math.sqrt(lam)
+        mpm = np.sqrt(2.0 * m0 * np.log(np.maximum(tau / tz, 1.0)))
+    return m0, tz, tau, mpm
+
+
+def _ship_significant(raos: dict[str, np.ndarray], s_wave: np.ndarray, w_full: np.ndarray
+                      ) -> dict[str, float]:
+    """Significant amplitude [deg] of the ship's roll and pitch in the sea state."""
+    return {d: float(2.0 * DEG * math.sqrt(np.trapezoid(np.abs(raos[d]) ** 2 * s_wave, w_full)))
+            if d in raos else 0.0 for d in INPUTS}
+
+
+def _heading(sea: SeaSpec, vessel: ParametricVessel | RAOTable) -> float:
+    """The sea's heading, else the RAO table's only one, else 90 deg (beam seas)."""
+    heading = sea.heading
+    if heading is None:
+        heading = vessel.default_heading() if isinstance(vessel, RAOTable) else None
+        heading = 90.0 if heading is None else heading
+    return heading
+
+
+def _vessel_raos(sea: SeaSpec, vessel: ParametricVessel | RAOTable, w_full: np.ndarray,
+                 heading: float) -> dict[str, np.ndarray]:
+    """The vessel's RAOs at ``w_full``; warns of degrees of freedom the model leaves out."""
     kwargs: dict = {}
     if hasattr(vessel, "equivalent_roll_damping"):  # as the irregular motion does, same grid
         from cditm.sea.irregular import frequency_grid
@@ -158,45 +217,27 @@ def sea_response(sea: SeaSpec, config: Config | None = None, law: str | TensionL
         kwargs["roll_damping"] = vessel.equivalent_roll_damping(grid, sea.density(grid), heading)
     raos = vessel.rao(w_full, heading, **kwargs)
     ignored = [d for d, z in raos.items() if d not in INPUTS and np.any(np.abs(z) > 0)]
-    if ignored:
+    if ignored:  # stacklevel: the caller of sea_response
         warnings.warn(f"the vessel's {', '.join(ignored)} are not inputs of the linear model "
-                      f"(roll and pitch only) and are left out", stacklevel=2)
-    w_model = w_full * math.sqrt(lam)
-    _check_damped(model, float(w_model[0]), float(w_model[-1]))
-    active = [d for d in INPUTS if d in raos and np.any(raos[d] != 0)] or [INPUTS[0]]
-    split = describing.require_split(model, "a sea state") if linearise_band else None
-    gains = rate = np.zeros(0)
-    iterations = 0
-    if split is not None:
-        def rates_of(g: np.ndarray) -> np.ndarray:
-            m = split.model(g)
-            hv = sum(describing.rate_response(split, m, w_model, m.input_index(d))
-                     * raos[d][:, None] for d in active)
-            return np.sqrt(np.trapezoid(np.abs(hv) ** 2 * s_wave[:, None], w_full, axis=0))
+                      f"(roll and pitch only) and are left out", stacklevel=3)
+    return raos
 
-        def gain_of(v: np.ndarray) -> np.ndarray:
-            return np.where(split.delta > 0, describing.gaussian_gain(v, split.c, split.delta),
-                            0.0)
 
-        gains, rate, iterations = describing.solve_gains(rates_of, gain_of, split.nominal_gains)
-        model = split.model(gains, model.law)
-    h = sum(model.frequency_response(w_model, d, names) * raos[d][:, None] for d in active)
-    units = tuple("N" if model.output_units[i] == "N" else "deg" for i in rows)
-    scale = np.array([1.0 if u == "N" else DEG for u in units])
-    density_full = np.abs(h * scale) ** 2 * s_wave[:, None]  # per full-scale rad/s
-    m0 = np.trapezoid(density_full, w_full, axis=0)
-    m2 = lam * np.trapezoid(w_full[:, None] ** 2 * density_full, w_full, axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tz = 2.0 * math.pi * np.sqrt(m0 / m2)
-        tau = duration / math.sqrt(lam)
-        mpm = np.sqrt(2.0 * m0 * np.log(np.maximum(tau / tz, 1.0)))
-    ship = {d: float(2.0 * DEG * math.sqrt(np.trapezoid(np.abs(raos[d]) ** 2 * s_wave, w_full)))
-            if d in raos else 0.0 for d in INPUTS}
-    desc = {"hs_m": sea.hs, "tp_s": sea.tp, "sea_state": sea.sea_state, "spectrum": sea.spectrum,
-            "gamma": sea.gamma_used, "heading_deg": float(heading), "froude_scale": lam,
-            "law": model.law, "mechanism": model.mechanism, **vessel.describe()}
-    return SeaResponse(names, units, w_model, density_full / math.sqrt(lam), m0, tz,
-                       2.0 * np.sqrt(m0), mpm, tau, ship, gains, rate, iterations, desc)
+def _band_gains(split: Any, active: list[str], raos: dict[str, np.ndarray],
+                w_model: np.ndarray, w_full: np.ndarray, s_wave: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, int]:
+    """The damping law's band statistically linearised: gains, rate std and iterations."""
+    def rates_of(g: np.ndarray) -> np.ndarray:
+        m = split.model(g)
+        hv = sum(describing.rate_response(split, m, w_model, m.input_index(d))
+                 * raos[d][:, None] for d in active)
+        return np.sqrt(np.trapezoid(np.abs(hv) ** 2 * s_wave[:, None], w_full, axis=0))
+
+    def gain_of(v: np.ndarray) -> np.ndarray:
+        return np.where(split.delta > 0, describing.gaussian_gain(v, split.c, split.delta),
+                        0.0)
+
+    return describing.solve_gains(rates_of, gain_of, split.nominal_gains)
 
 
 def _check_damped(model: LinearModel, lo: float, hi: float) -> None:
