@@ -116,14 +116,25 @@ def parse_request(data: Any) -> tuple[Config, str, float]:
         shown = mech[:40] if isinstance(mech, str) else json.dumps(mech)[:40]
         raise ConfigError(f"mechanism {shown!r}: allowed: {', '.join(MECHANISMS)} (the "
                           f"explorer reads no files)")
-    law = data.get("law", "damping")
+    law = _request_law(data.get("law", "damping"))
+    t_end = _request_t_end(law, data.get("t_end", 30.0))
+    changes = _request_params(data.get("params", {}))
+    config = Config(mechanism=Mechanism(kind=mech)).replace(**changes)
+    return config, law, t_end
+
+
+def _request_law(law: Any) -> str:
     if not isinstance(law, str):
         raise ConfigError("law must be a name (a string)")
     if law not in law_names():
         from cditm.config import unknown_name_message
 
         raise ConfigError(unknown_name_message(law[:40], law_names(), what="tension law"))
-    t_end = data.get("t_end", 30.0)
+    return law
+
+
+def _request_t_end(law: str, t_end: Any) -> float:
+    """The run's duration [s], checked as the CLI's run settings, at most :data:`MAX_T_END`."""
     if isinstance(t_end, str):
         try:
             t_end = float(t_end)
@@ -133,7 +144,11 @@ def parse_request(data: Any) -> tuple[Config, str, float]:
     if run.t_end > MAX_T_END:
         raise ConfigError(f"run setting t_end={run.t_end:g} s is out of range; allowed: (0, "
                           f"{MAX_T_END:g}] s in the explorer")
-    params = data.get("params", {})
+    return run.t_end
+
+
+def _request_params(params: Any) -> dict[str, Any]:
+    """The parameter changes of a request, each parsed as ``--set NAME=VALUE``."""
     if not isinstance(params, dict):
         raise ConfigError("params must be an object of NAME: VALUE")
     if len(params) > MAX_PARAMS:
@@ -143,8 +158,7 @@ def parse_request(data: Any) -> tuple[Config, str, float]:
         if len(name) > 40:
             raise ConfigError(f"unknown parameter {name[:40]!r}...")
         changes[name] = parse_value(name, _value_text(name, value))
-    config = Config(mechanism=Mechanism(kind=mech)).replace(**changes)
-    return config, law, run.t_end
+    return changes
 
 
 def run_payload(config: Config, law: str, t_end: float) -> dict[str, Any]:

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from cditm.viz.scene import PALETTE, Scene, tension_colour, view_basis, view_of
+from cditm.viz.scene import PALETTE, Scene, Segment, tension_colour, view_basis, view_of
 
 BACKGROUND = (250, 250, 247)
 WATER = (214, 230, 242)
@@ -205,24 +205,36 @@ class Renderer:
                              outline=DECK_EDGE, width=k)
         self._trail(draw, i)
         order = sorted(s.segments, key=lambda seg: self._depth[i, seg.a] + self._depth[i, seg.b])
-        slack = self._slack[i]
         for seg in order:
-            a, b = tuple(xy[seg.a]), tuple(xy[seg.b])
-            colour, width = STYLE[seg.kind]
-            if seg.kind == "tagline":
-                if slack[seg.line]:
-                    self._dashed(draw, a, b, SLACK_COLOUR, width * k, 8.0 * k)
-                    mid = ((a[0] + b[0]) / 2 + 6 * k, (a[1] + b[1]) / 2)
-                    self._label.draw(img, mid, f"{s.tagline_names[seg.line]} slack",
-                                     (120, 120, 120))
-                    continue
-                colour = _rgb(tension_colour(s.tension[i, seg.line], self._tension_lo,
-                                             self._tension_hi))
-            draw.line([a, b], fill=colour, width=max(1, round(width * k)))
-            if seg.kind in ("jib", "knuckle", "pedestal"):
-                r = width * k / 2
-                for p in (a, b):
-                    draw.ellipse([p[0] - r, p[1] - r, p[0] + r, p[1] + r], fill=colour)
+            self._segment(img, draw, i, seg)
+        self._points(img, draw, xy)
+        self._caption(img, i)
+        return img.reduce(k) if k > 1 else img
+
+    def _segment(self, img: Image.Image, draw: ImageDraw.ImageDraw, i: int, seg: Segment) -> None:
+        """One segment of frame ``i``: a tagline coloured by its tension (dashed when slack),
+        the structure with round joints."""
+        k, s, xy = self._k, self.scene, self._xy[i]
+        a, b = tuple(xy[seg.a]), tuple(xy[seg.b])
+        colour, width = STYLE[seg.kind]
+        if seg.kind == "tagline":
+            if self._slack[i][seg.line]:
+                self._dashed(draw, a, b, SLACK_COLOUR, width * k, 8.0 * k)
+                mid = ((a[0] + b[0]) / 2 + 6 * k, (a[1] + b[1]) / 2)
+                self._label.draw(img, mid, f"{s.tagline_names[seg.line]} slack",
+                                 (120, 120, 120))
+                return
+            colour = _rgb(tension_colour(s.tension[i, seg.line], self._tension_lo,
+                                         self._tension_hi))
+        draw.line([a, b], fill=colour, width=max(1, round(width * k)))
+        if seg.kind in ("jib", "knuckle", "pedestal"):
+            r = width * k / 2
+            for p in (a, b):
+                draw.ellipse([p[0] - r, p[1] - r, p[0] + r, p[1] + r], fill=colour)
+
+    def _points(self, img: Image.Image, draw: ImageDraw.ImageDraw, xy: np.ndarray) -> None:
+        """Rider blocks, the payload and the labelled points."""
+        k, s = self._k, self.scene
         p_index = s.index("P")
         for g in set(s.grip_index):
             if g != p_index:
@@ -236,6 +248,10 @@ class Renderer:
         for name in self._label_names:
             x, y = xy[s.index(name)]
             self._label.draw(img, (x + 8 * k, y - 16 * k), name, (80, 80, 80))
+
+    def _caption(self, img: Image.Image, i: int) -> None:
+        """Time and ship angles at the top left, the frame counter at the top right."""
+        k, s = self._k, self.scene
         pitch, roll, yaw = s.theta[i]
         line = ("t =", f"{s.t[i]:7.2f}", " s    roll theta1y =", f"{roll:+7.2f}",
                 " deg    pitch theta1x =", f"{pitch:+7.2f}", " deg")
@@ -244,7 +260,6 @@ class Renderer:
         self._text.draw(img, (10 * k, 26 * k), line, TEXT)
         counter = ("frame", f" {i + 1}", f"/{s.n_frames}  view {self.view}")
         self._label.draw(img, ((self.size[0] - 170) * k, 6 * k), counter, (90, 90, 90))
-        return img.reduce(k) if k > 1 else img
 
     def _sea(self, draw: ImageDraw.ImageDraw) -> None:
         """The still water: below a horizon line in a level view, a gridded plane from above."""

@@ -354,14 +354,7 @@ def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
     grips, moving_names = _grips(config, mg.names, mg.attach)
     # rider blocks: on the hoist line, attach above P toward the jib tip D
     d = np.einsum("nij,j->ni", rotation, body[body_names.index("D")]) + origin
-    hoist = d - payload
-    length = np.linalg.norm(hoist, axis=1, keepdims=True)
-    unit = np.divide(hoist, length, out=np.zeros_like(hoist), where=length > 0)
-    moving = np.empty((n, len(moving_names), 3))
-    moving[:, 0] = payload
-    for line, g in enumerate(grips):
-        if g:
-            moving[:, g] = payload + mg.attach[line] * unit
+    moving = _moving_points(payload, d, grips, mg.attach, len(moving_names))
     m = len(body_names)
     index = {name: i for i, name in enumerate(body_names)}
     index |= {name: m + i for i, name in enumerate(moving_names)}
@@ -374,15 +367,7 @@ def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
     if tension is None:
         tension = np.zeros((n, k))
     tension = np.asarray(tension, dtype=float).reshape(n, k)
-    F_s, delta = mg.F_s.copy(), mg.delta.copy()
-    if k:
-        try:
-            from cditm.statics import solve_statics
-
-            st = solve_statics(config)
-            F_s, delta = np.array(st.F_s), np.array(st.delta)
-        except ConfigError:
-            pass
+    F_s, delta = _tension_band(config, mg)
     return Scene(t=t, body=body, body_names=body_names, rotation=rotation, origin=origin,
                  moving=moving, moving_names=moving_names, segments=tuple(segments),
                  faces=tuple((tuple(index[c] for c in f), kind) for f, kind in HULL_FACES),
@@ -390,6 +375,34 @@ def build_scene(config: Config, t: np.ndarray, angles_deg: np.ndarray,
                  grip_index=tuple(grip_index), tension=tension, F_s=F_s, delta=delta,
                  theta=angles_deg, water=water, kind=config.mechanism.kind, title=title,
                  info=info or {})
+
+
+def _moving_points(payload: np.ndarray, d: np.ndarray, grips: list[int],
+                   attach: np.ndarray, count: int) -> np.ndarray:
+    """The payload and the rider blocks (``attach`` above P on the hoist line toward D)."""
+    hoist = d - payload
+    length = np.linalg.norm(hoist, axis=1, keepdims=True)
+    unit = np.divide(hoist, length, out=np.zeros_like(hoist), where=length > 0)
+    moving = np.empty((payload.shape[0], count, 3))
+    moving[:, 0] = payload
+    for line, g in enumerate(grips):
+        if g:
+            moving[:, g] = payload + attach[line] * unit
+    return moving
+
+
+def _tension_band(config: Config, mg: Any) -> tuple[np.ndarray, np.ndarray]:
+    """Pre-tensions and band half-widths [N]: the statics', else the mechanism's."""
+    F_s, delta = mg.F_s.copy(), mg.delta.copy()
+    if mg.n_lines:
+        try:
+            from cditm.statics import solve_statics
+
+            st = solve_statics(config)
+            F_s, delta = np.array(st.F_s), np.array(st.delta)
+        except ConfigError:
+            pass
+    return F_s, delta
 
 
 def ship_to_inertial(angles: np.ndarray) -> np.ndarray:
@@ -481,16 +494,7 @@ def scene_from_dataset(ds: Any, where: str = "the file") -> Scene:
                           f"attribute)")
     config = config_from_attrs(attrs, where)
     k = config.mechanism.n_lines
-    needed = [*REQUIRED, *(f"T{j + 1}" for j in range(k))]
-    missing = [name for name in needed if name not in ds.variables]
-    if "t" not in ds.variables:
-        missing.insert(0, "t")
-    if missing:
-        raise ConfigError(f"{where} lacks the variable(s) {', '.join(missing)} an animation "
-                          f"needs")
-    t = np.asarray(ds["t"].values, dtype=float)
-    if t.ndim != 1 or t.size == 0:
-        raise ConfigError(f"{where}: its time axis t is empty or not one-dimensional")
+    t = _time_axis(ds, k, where)
 
     def get(name: str) -> np.ndarray:
         v = np.asarray(ds[name].values, dtype=float)
@@ -502,28 +506,52 @@ def scene_from_dataset(ds: Any, where: str = "the file") -> Scene:
     angles, translation = _angles(get, lambda name: name in ds.variables, t.size)
     payload = np.column_stack([get(c) for c in ("x_P", "y_P", "z_P")])
     tension = np.column_stack([get(f"T{j + 1}") for j in range(k)]) if k else None
-    finite = np.isfinite(payload).all(axis=1) & np.isfinite(angles).all(axis=1)
-    if not finite.all():
-        if not finite.any():
-            raise ConfigError(f"{where}: no sample has a finite payload position and ship angle")
-        keep = np.flatnonzero(finite)
-        t, angles, payload = t[keep], angles[keep], payload[keep]
-        translation = translation[keep] if translation is not None else None
-        tension = tension[keep] if tension is not None else None
-
-    def attr_json(name: str) -> Any:
-        try:
-            return json.loads(attrs.get(name, "null"))
-        except (TypeError, ValueError):
-            return None
-
-    law, excitation = attr_json("law") or {}, attr_json("excitation") or {}
+    t, angles, translation, payload, tension = _finite_samples(
+        where, t, angles, translation, payload, tension)
+    law, excitation = _attr_json(attrs, "law") or {}, _attr_json(attrs, "excitation") or {}
     title = describe(law, config.mechanism.kind, excitation)
     law_name = law.get("law") if isinstance(law, dict) else None
     info = {"law": law_name, "status": attrs.get("status"), "message": attrs.get("message")}
     used = not isinstance(law_name, str) or _law_uses_taglines(law_name, config)
     return build_scene(config, t, angles, translation, payload, tension, title, info,
                        taglines_used=used)
+
+
+def _time_axis(ds: Any, k: int, where: str) -> np.ndarray:
+    """The result's times, once every variable an animation needs is there."""
+    needed = [*REQUIRED, *(f"T{j + 1}" for j in range(k))]
+    missing = [name for name in needed if name not in ds.variables]
+    if "t" not in ds.variables:
+        missing.insert(0, "t")
+    if missing:
+        raise ConfigError(f"{where} lacks the variable(s) {', '.join(missing)} an animation "
+                          f"needs")
+    t = np.asarray(ds["t"].values, dtype=float)
+    if t.ndim != 1 or t.size == 0:
+        raise ConfigError(f"{where}: its time axis t is empty or not one-dimensional")
+    return t
+
+
+def _finite_samples(where: str, t: np.ndarray, angles: np.ndarray,
+                    translation: np.ndarray | None, payload: np.ndarray,
+                    tension: np.ndarray | None) -> tuple[Any, ...]:
+    """The samples with a finite payload position and ship angle (a run stopped early)."""
+    finite = np.isfinite(payload).all(axis=1) & np.isfinite(angles).all(axis=1)
+    if finite.all():
+        return t, angles, translation, payload, tension
+    if not finite.any():
+        raise ConfigError(f"{where}: no sample has a finite payload position and ship angle")
+    keep = np.flatnonzero(finite)
+    return (t[keep], angles[keep], translation[keep] if translation is not None else None,
+            payload[keep], tension[keep] if tension is not None else None)
+
+
+def _attr_json(attrs: dict[str, Any], name: str) -> Any:
+    """Attribute ``name`` parsed as JSON (None when missing or not JSON)."""
+    try:
+        return json.loads(attrs.get(name, "null"))
+    except (TypeError, ValueError):
+        return None
 
 
 def rest_scene(config: Config, title: str = "") -> Scene:
