@@ -244,31 +244,13 @@ def _cmd_sea(args: argparse.Namespace, config: Any, sea: Any, outputs: Any, outs
                                   t_end=args.t_end, config=config, law=args.law,
                                   vessel=vessel, outputs=response.outputs)
     if outs:
-        import xarray as xr
-
-        from cditm.output import write_dataset
-
-        data = {f"S_{n}": ("omega", response.density[:, k],
-                           {"units": f"{response.units[k]}^2 s/rad",
-                            "long_name": f"response spectrum of {n}, model scale"})
-                for k, n in enumerate(response.outputs)}
-        ds = xr.Dataset(data, coords={"omega": ("omega", response.omega, {"units": "rad/s"})},
-                        attrs={k: str(v) for k, v in response.description.items()})
-        for path in outs:
-            write_dataset(ds, path)
+        _write_spectra(response, outs)
     if args.plot:
         from cditm.plotting_linear import plot_sea_response
 
         plot_sea_response(response, args.plot, f"cditm response spectra: {_sea_label(sea)}, "
                                                f"law {args.law}")
-    td = None
-    if check is not None:
-        td = {"seeds": list(check.seeds), "t_end_s": check.t_end,
-              "window_start_s": check.window_start,
-              "rows": [{"output": n, "mean_significant": float(check.mean[k]),
-                        "half_ci95": float(check.half_ci[k]),
-                        "per_seed": check.values[:, k].tolist()}
-                       for k, n in enumerate(check.outputs)]}
+    td = _time_domain_json(check) if check is not None else None
     if args.json:
         print_json({"sea": response.description, "law": args.law,
                     "ship_significant_deg": response.ship_significant,
@@ -276,6 +258,38 @@ def _cmd_sea(args: argparse.Namespace, config: Any, sea: Any, outputs: Any, outs
                     response.gains.tolist(), "iterations": response.iterations,
                     "rows": response.rows(), "time_domain": td})
         return 0
+    _print_sea_response(args, sea, model, response, check)
+    return 0
+
+
+def _write_spectra(response: Any, outs: Any) -> None:
+    """The response spectra (model scale) as a dataset on omega, into every ``--out`` file."""
+    import xarray as xr
+
+    from cditm.output import write_dataset
+
+    data = {f"S_{n}": ("omega", response.density[:, k],
+                       {"units": f"{response.units[k]}^2 s/rad",
+                        "long_name": f"response spectrum of {n}, model scale"})
+            for k, n in enumerate(response.outputs)}
+    ds = xr.Dataset(data, coords={"omega": ("omega", response.omega, {"units": "rad/s"})},
+                    attrs={k: str(v) for k, v in response.description.items()})
+    for path in outs:
+        write_dataset(ds, path)
+
+
+def _time_domain_json(check: Any) -> dict[str, Any]:
+    return {"seeds": list(check.seeds), "t_end_s": check.t_end,
+            "window_start_s": check.window_start,
+            "rows": [{"output": n, "mean_significant": float(check.mean[k]),
+                      "half_ci95": float(check.half_ci[k]),
+                      "per_seed": check.values[:, k].tolist()}
+                     for k, n in enumerate(check.outputs)]}
+
+
+def _print_sea_response(args: argparse.Namespace, sea: Any, model: Any, response: Any,
+                        check: Any) -> None:
+    """The spectral response (and the time-domain check) as text on stdout."""
     ship = ", ".join(f"{d} {v:.3f} deg" for d, v in response.ship_significant.items())
     print(f"spectral response: {_sea_label(sea)}, law {args.law}, mechanism {model.mechanism}")
     print(f"ship significant amplitude (2 sqrt(m0)): {ship}")
@@ -284,7 +298,8 @@ def _cmd_sea(args: argparse.Namespace, config: Any, sea: Any, outputs: Any, outs
               + ", ".join(f"{g:.4g}" for g in response.gains)
               + f" N s/m ({response.iterations} iterations)")
     print(f"{'output':<15} {'unit':<5} {'significant':>12} {'MPM':>10} {'std':>10} "
-          f"{'Tz [s]':>8}" + (f" {'time domain':>12} {'95% CI':>8}" if td else ""))
+          f"{'Tz [s]':>8}" + (f" {'time domain':>12} {'95% CI':>8}" if check is not None
+                              else ""))
     for k, row in enumerate(response.rows()):
         extra = (f" {check.mean[k]:>12.4g} {check.half_ci[k]:>8.2g}" if check is not None
                  else "")
@@ -295,7 +310,6 @@ def _cmd_sea(args: argparse.Namespace, config: Any, sea: Any, outputs: Any, outs
     if check is not None:
         print(f"time domain: 2 std over {check.window_start:g}-{check.t_end:g} s, mean of "
               f"{len(check.seeds)} seed(s) from {check.seeds[0]}", file=sys.stdout)
-    return 0
 
 
 def _sea_label(sea: Any) -> str:

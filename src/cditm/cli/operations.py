@@ -228,59 +228,13 @@ def _client(args: argparse.Namespace, workers: int) -> tuple[str, Any, Any]:
 
 
 def cmd_operability(args: argparse.Namespace) -> int:
-    import json
-    import os
+    from cditm.operations.operability import evaluate
 
-    from cditm.operations.criteria import load_criteria
-    from cditm.operations.grid import _jsonable
-    from cditm.operations.operability import evaluate, run_cases
-    from cditm.operations.store import ResultStore
-
-    spec = build_spec(args)
-    criteria = load_criteria(args.config, args.criterion, args.characteristic)
-    for name, value in (("--workers", args.workers), ("--chunk", args.chunk)):
-        if value is not None and value < 1:
-            raise ConfigError(f"{name} {value} is out of range; allowed: an integer >= 1")
-    table = None
-    if args.operation_hours is not None:
-        from cditm.operations.weather import weather_window
-
-        table = _alpha_table(args)
-        weather_window(args.operation_hours, args.contingency_hours, 1.0, table)  # checks
-    scatter = None
-    if args.scatter:
-        from cditm.operations.workability import read_scatter
-
-        scatter = read_scatter(args.scatter)
-    out_dir = Path(args.out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise ConfigError(f"--out-dir {str(out_dir)!r} is a file, not a folder")
-    store_dir = Path(args.store) if args.store else out_dir / "store"
-    spec_json = json.loads(json.dumps(spec.as_dict(), default=_jsonable))
-    workers = args.workers or os.cpu_count() or 1
-    store = ResultStore.open(store_dir, spec_json, spec.digest(), resume=args.resume,
-                             argv=" ".join(sys.argv[1:]))
-    closer = None
-    try:
-        backend, client, closer = _client(args, workers)
-        try:
-            reused, computed = run_cases(spec, store, backend=backend, workers=workers,
-                                         client=client, chunk=args.chunk,
-                                         progress=args.progress)
-        except (KeyboardInterrupt, Terminated) as exc:
-            n = len(store.finished_keys())
-            what = "interrupted" if isinstance(exc, KeyboardInterrupt) else "terminated"
-            print(f"cditm: {what}: {n} of {len(spec.cases())} case(s) are in the store "
-                  f"{store_dir}; continue with the same options and --resume",
-                  file=sys.stderr)
-            if isinstance(exc, Terminated):
-                raise
-            return EXIT_INTERRUPTED
-        records = store.records()
-    finally:
-        if closer is not None:
-            closer.close()
-        store.close()
+    spec, criteria, table, scatter, out_dir, store_dir = _operability_inputs(args)
+    ran = _run_into_store(args, spec, store_dir)
+    if isinstance(ran, int):
+        return ran
+    reused, computed, records = ran
     ev = evaluate(spec, criteria, records)
     out_dir.mkdir(parents=True, exist_ok=True)
     weather_rows = _weather(ev.limits, args, table) if table is not None else None
@@ -313,6 +267,73 @@ def cmd_operability(args: argparse.Namespace) -> int:
         print(f"cditm: warning: {len(failed)} case(s) did not finish (their cells fail); first: "
               f"{failed[0].message}", file=sys.stderr)
     return 0
+
+
+def _operability_inputs(args: argparse.Namespace) -> tuple[Any, ...]:
+    """The grid, criteria, weather-window table, scatter diagram, output folder and store
+    folder of ``cditm operability``, checked before anything runs."""
+    from cditm.operations.criteria import load_criteria
+
+    spec = build_spec(args)
+    criteria = load_criteria(args.config, args.criterion, args.characteristic)
+    for name, value in (("--workers", args.workers), ("--chunk", args.chunk)):
+        if value is not None and value < 1:
+            raise ConfigError(f"{name} {value} is out of range; allowed: an integer >= 1")
+    table = None
+    if args.operation_hours is not None:
+        from cditm.operations.weather import weather_window
+
+        table = _alpha_table(args)
+        weather_window(args.operation_hours, args.contingency_hours, 1.0, table)  # checks
+    scatter = None
+    if args.scatter:
+        from cditm.operations.workability import read_scatter
+
+        scatter = read_scatter(args.scatter)
+    out_dir = Path(args.out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ConfigError(f"--out-dir {str(out_dir)!r} is a file, not a folder")
+    store_dir = Path(args.store) if args.store else out_dir / "store"
+    return spec, criteria, table, scatter, out_dir, store_dir
+
+
+def _run_into_store(args: argparse.Namespace, spec: Any, store_dir: Path
+                    ) -> tuple[int, int, dict[str, Any]] | int:
+    """Run the grid's missing cases into the store: (reused, computed, records), or the
+    exit status of an interrupted run (its finished cases stay in the store)."""
+    import json
+    import os
+
+    from cditm.operations.grid import _jsonable
+    from cditm.operations.operability import run_cases
+    from cditm.operations.store import ResultStore
+
+    spec_json = json.loads(json.dumps(spec.as_dict(), default=_jsonable))
+    workers = args.workers or os.cpu_count() or 1
+    store = ResultStore.open(store_dir, spec_json, spec.digest(), resume=args.resume,
+                             argv=" ".join(sys.argv[1:]))
+    closer = None
+    try:
+        backend, client, closer = _client(args, workers)
+        try:
+            reused, computed = run_cases(spec, store, backend=backend, workers=workers,
+                                         client=client, chunk=args.chunk,
+                                         progress=args.progress)
+        except (KeyboardInterrupt, Terminated) as exc:
+            n = len(store.finished_keys())
+            what = "interrupted" if isinstance(exc, KeyboardInterrupt) else "terminated"
+            print(f"cditm: {what}: {n} of {len(spec.cases())} case(s) are in the store "
+                  f"{store_dir}; continue with the same options and --resume",
+                  file=sys.stderr)
+            if isinstance(exc, Terminated):
+                raise
+            return EXIT_INTERRUPTED
+        records = store.records()
+    finally:
+        if closer is not None:
+            closer.close()
+        store.close()
+    return reused, computed, records
 
 
 def _weather(limits: list[dict[str, Any]], args: argparse.Namespace, table: Any

@@ -170,8 +170,6 @@ def _format_summary(s: dict[str, Any], t_end: float) -> str:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from cditm.netcdf3 import copy_file
-    from cditm.output import check_distinct, check_output_path, write_dataset
     from cditm.stream import simulate_for_outputs
 
     config = load_config(args)
@@ -179,6 +177,37 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         law=args.law, t_end=args.t_end, sample_dt=args.sample_dt, dt=args.dt,
         method=args.method, window_start=args.window_start,
     )
+    outs = _check_simulate_outputs(args)
+    excitation = excitation_from_args(args)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result, streamed = simulate_for_outputs(
+            outs, config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
+            method=run.method, excitation=excitation,
+            window_start=default_window_start(excitation, run.window_start, run.t_end),
+        )
+    for w in dict.fromkeys(str(c.message) for c in caught):
+        print(f"cditm: warning: {w}", file=sys.stderr)
+    _write_simulate_outputs(args, result, outs, streamed)
+    summary = result.summary()
+    if args.json:
+        print_json(summary)
+    else:
+        print(_format_summary(summary, run.t_end))
+    if args.json:  # the text summary already lists them
+        for w in summary["warnings"]:
+            print(f"cditm: warning: {w}", file=sys.stderr)
+    if not result.success:
+        print(f"cditm: simulation {result.message}", file=sys.stderr)
+        return EXIT_STOPPED
+    return 0
+
+
+def _check_simulate_outputs(args: argparse.Namespace) -> list[Any]:
+    """The ``--out`` files, ``--plot`` figure and ``--animate`` files, checked (writable,
+    distinct from each other and from the inputs) before the run."""
+    from cditm.output import check_distinct, check_output_path
+
     outs = [check_output_path(p) for p in args.out]
     if args.plot:
         from cditm.plotting import check_figure_path
@@ -191,16 +220,16 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
         for path in args.animate:
             check_animation_path(path, "--animate")
-    excitation = excitation_from_args(args)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        result, streamed = simulate_for_outputs(
-            outs, config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
-            method=run.method, excitation=excitation,
-            window_start=default_window_start(excitation, run.window_start, run.t_end),
-        )
-    for w in dict.fromkeys(str(c.message) for c in caught):
-        print(f"cditm: warning: {w}", file=sys.stderr)
+    return outs
+
+
+def _write_simulate_outputs(args: argparse.Namespace, result: Any, outs: list[Any],
+                            streamed: Any) -> None:
+    """The result files (copies of the one streamed while running, else written now), the
+    figure and the animations."""
+    from cditm.netcdf3 import copy_file
+    from cditm.output import write_dataset
+
     ds = result.to_xarray() if outs and streamed is None else None
     for path in outs:
         if streamed is not None:
@@ -218,18 +247,6 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         from cditm.viz.scene import scene_from_result
 
         write_animations(scene_from_result(result), args.animate, AnimationOptions())
-    summary = result.summary()
-    if args.json:
-        print_json(summary)
-    else:
-        print(_format_summary(summary, run.t_end))
-    if args.json:  # the text summary already lists them
-        for w in summary["warnings"]:
-            print(f"cditm: warning: {w}", file=sys.stderr)
-    if not result.success:
-        print(f"cditm: simulation {result.message}", file=sys.stderr)
-        return EXIT_STOPPED
-    return 0
 
 
 COMMANDS = {"params": cmd_params, "statics": cmd_statics, "simulate": cmd_simulate,

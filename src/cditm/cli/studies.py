@@ -132,41 +132,11 @@ def _laws_list(text: str) -> list[str]:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from cditm.batch import STATUS_NOT_RUN
-    from cditm.config import parse_assignment
-    from cditm.errors import ConfigError
     from cditm.output import check_distinct
     from cditm.sea.settings import build_excitation, default_window_start
-    from cditm.studies.sweep import (
-        grid_size,
-        parse_sweep,
-        prepare_out_dir,
-        run_sweep,
-        split_specs,
-        sweep_files,
-        write_sweep,
-    )
+    from cditm.studies.sweep import prepare_out_dir, run_sweep, sweep_files, write_sweep
 
-    specs, sea_values = split_specs(args.specs)
-    values = parse_sweep(specs) if specs or not sea_values else {}
-    fixed = {parse_assignment(text)[0] for text in args.overrides}
-    both = sorted(fixed & set(values))
-    if both:
-        raise ConfigError(f"{', '.join(both)} is both swept and fixed with --set; give one")
-    config = load_config(args)
-    run = load_run_settings(args.config).updated(law=args.law, t_end=args.t_end,
-                                                 window_start=args.window_start)
-    laws = _laws_list(args.laws) if args.laws else None
-    if laws and args.law:
-        raise ConfigError("give either --law or --laws, not both")
-    sea = sea_settings_from_args(args)
-    twice = [n for n in sea_values if getattr(args, n, None) is not None]
-    if twice:
-        raise ConfigError(f"{twice[0]} is both swept and given with --{twice[0]}; give one")
-    grid_size({**values, **sea_values}, laws)
-    if args.scheduler is not None:
-        from cditm.scheduler import check_scheduler_address
-
-        check_scheduler_address(args.scheduler)
+    values, sea_values, config, run, laws, sea = _sweep_inputs(args)
     excitation = None if sea_values else build_excitation(sea)
     out_dir = prepare_out_dir(args.out_dir)
     swept = [*values, *sea_values]
@@ -194,14 +164,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         print_json({"header": header, "rows": rows, "files": files,
                     "interrupted": interrupted})
     else:
-        print(f"cditm sweep: {len(rows)} cases ({', '.join(values)}), law(s) "
-              f"{ds.attrs['laws']}, {run.t_end:g} s each, {ds.attrs['wall_time_s']:.2f} s wall")
-        cols = [c for c in header if c in values or c == "law"] + [
-            "psi_i_max", "psi_i_range", "psi_o_max", "psi_o_range", "status"]
-        print("  ".join(f"{c:>12}" for c in cols))
-        for r in rows:
-            print("  ".join(f"{_cell(r[header.index(c)]):>12}" for c in cols))
-        print(f"wrote {', '.join(files)}")
+        _print_sweep(ds, header, rows, values, run.t_end, files)
     if interrupted:
         print(f"cditm: warning: interrupted: {not_run} of {status.size} case(s) not run; "
               f"{' and '.join(files)} hold the {status.size - not_run} that finished "
@@ -212,6 +175,50 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         print(f"cditm: warning: {bad} case(s) did not finish; see 'message'", file=sys.stderr)
         return EXIT_STOPPED
     return 0
+
+
+def _sweep_inputs(args: argparse.Namespace) -> tuple[Any, ...]:
+    """The swept values (model and sea), configuration, run settings, laws and sea of a
+    sweep, checked before anything runs."""
+    from cditm.config import parse_assignment
+    from cditm.errors import ConfigError
+    from cditm.studies.sweep import grid_size, parse_sweep, split_specs
+
+    specs, sea_values = split_specs(args.specs)
+    values = parse_sweep(specs) if specs or not sea_values else {}
+    fixed = {parse_assignment(text)[0] for text in args.overrides}
+    both = sorted(fixed & set(values))
+    if both:
+        raise ConfigError(f"{', '.join(both)} is both swept and fixed with --set; give one")
+    config = load_config(args)
+    run = load_run_settings(args.config).updated(law=args.law, t_end=args.t_end,
+                                                 window_start=args.window_start)
+    laws = _laws_list(args.laws) if args.laws else None
+    if laws and args.law:
+        raise ConfigError("give either --law or --laws, not both")
+    sea = sea_settings_from_args(args)
+    twice = [n for n in sea_values if getattr(args, n, None) is not None]
+    if twice:
+        raise ConfigError(f"{twice[0]} is both swept and given with --{twice[0]}; give one")
+    grid_size({**values, **sea_values}, laws)
+    if args.scheduler is not None:
+        from cditm.scheduler import check_scheduler_address
+
+        check_scheduler_address(args.scheduler)
+    return values, sea_values, config, run, laws, sea
+
+
+def _print_sweep(ds: Any, header: list[str], rows: list[list[Any]], values: dict[str, Any],
+                 t_end: float, files: list[str]) -> None:
+    """The sweep's table on stdout: the swept values, the swing metrics and the status."""
+    print(f"cditm sweep: {len(rows)} cases ({', '.join(values)}), law(s) "
+          f"{ds.attrs['laws']}, {t_end:g} s each, {ds.attrs['wall_time_s']:.2f} s wall")
+    cols = [c for c in header if c in values or c == "law"] + [
+        "psi_i_max", "psi_i_range", "psi_o_max", "psi_o_range", "status"]
+    print("  ".join(f"{c:>12}" for c in cols))
+    for r in rows:
+        print("  ".join(f"{_cell(r[header.index(c)]):>12}" for c in cols))
+    print(f"wrote {', '.join(files)}")
 
 
 def _cell(v: Any) -> str:
@@ -284,6 +291,23 @@ def cmd_compare(args: argparse.Namespace) -> int:
     else:
         comp, rows = compare(config, _laws_list(args.laws or "none,constant,damping"),
                              excitation=excitation, t_end=run.t_end, window_start=window_start)
+    _compare_figures(args, comp, rows)
+    stopped = comp.stopped()
+    runs = {law: {"status": "stopped" if law in stopped else "finished",
+                  "message": comp.messages.get(law, "finished")} for law in comp.metrics}
+    if args.json:
+        print_json({"metrics": comp.metrics, "runs": runs, "reduction": rows,
+                    "window_s": list(comp.window)})
+    else:
+        _print_comparison(comp, rows, stopped)
+    for law, message in stopped.items():
+        print(f"cditm: warning: law {law}: simulation {message}; its metrics cover only the "
+              "time before the stop and no reduction is computed from it", file=sys.stderr)
+    return EXIT_STOPPED if stopped else 0
+
+
+def _compare_figures(args: argparse.Namespace, comp: Any, rows: list[dict[str, Any]]) -> None:
+    """The comparison's figures asked for (``--plot``, ``--plot-reduction``)."""
     if args.plot:
         from cditm.studies.plotting import plot_comparison
 
@@ -295,32 +319,25 @@ def cmd_compare(args: argparse.Namespace) -> int:
         bars = [{k: math.nan if v is None else v for k, v in row.items()
                  if k not in ("status", "message")} for row in rows]
         plot_reduction(bars, args.plot_reduction, "reduction = 1 - with/without (law none)")
-    stopped = comp.stopped()
-    runs = {law: {"status": "stopped" if law in stopped else "finished",
-                  "message": comp.messages.get(law, "finished")} for law in comp.metrics}
-    if args.json:
-        print_json({"metrics": comp.metrics, "runs": runs, "reduction": rows,
-                    "window_s": list(comp.window)})
-    else:
-        print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame "
-              "psi_i [deg]; last column: the inertial range")
-        print(f"{'case':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
-        for law, m in comp.metrics.items():
-            mark = f"  STOPPED: {stopped[law]}" if law in stopped else ""
-            print(f"{law:<10}{m['psi_i_max']:9.3f}{m['psi_i_min']:9.3f}{m['psi_i_range']:9.3f}"
-                  f"{m['psi_i_rms']:9.3f}{m['psi_i_inertial_range']:16.3f}{mark}")
-        print("reduction vs none (1 - with/without):")
-        for row in rows:
-            if row["status"] != "finished":
-                print(f"  {row['law']:<10}stopped: no reduction ({row['message']})")
-                continue
-            print(f"  {row['law']:<10}" + "  ".join(
-                f"{k} {100 * v:6.1f} %" for k, v in row.items()
-                if k not in ("law", "status", "message")))
-    for law, message in stopped.items():
-        print(f"cditm: warning: law {law}: simulation {message}; its metrics cover only the "
-              "time before the stop and no reduction is computed from it", file=sys.stderr)
-    return EXIT_STOPPED if stopped else 0
+
+
+def _print_comparison(comp: Any, rows: list[dict[str, Any]], stopped: dict[str, str]) -> None:
+    """The comparison's metrics and reductions as text on stdout."""
+    print(f"cditm compare: {comp.window[0]:g}-{comp.window[1]:g} s window, crane-frame "
+          "psi_i [deg]; last column: the inertial range")
+    print(f"{'case':<10}{'max':>9}{'min':>9}{'range':>9}{'rms':>9}{'range inertial':>16}")
+    for law, m in comp.metrics.items():
+        mark = f"  STOPPED: {stopped[law]}" if law in stopped else ""
+        print(f"{law:<10}{m['psi_i_max']:9.3f}{m['psi_i_min']:9.3f}{m['psi_i_range']:9.3f}"
+              f"{m['psi_i_rms']:9.3f}{m['psi_i_inertial_range']:16.3f}{mark}")
+    print("reduction vs none (1 - with/without):")
+    for row in rows:
+        if row["status"] != "finished":
+            print(f"  {row['law']:<10}stopped: no reduction ({row['message']})")
+            continue
+        print(f"  {row['law']:<10}" + "  ".join(
+            f"{k} {100 * v:6.1f} %" for k, v in row.items()
+            if k not in ("law", "status", "message")))
 
 
 def _record_duration(path: str, t: Any, sample_dt: float) -> float:
