@@ -22,6 +22,9 @@ def server():
     thread = threading.Thread(target=srv.serve_forever, kwargs={"poll_interval": 0.05},
                               daemon=True)
     thread.start()
+    for other in threading.enumerate():  # warmed up: no compiling beside the tests
+        if other.name == explore.WARM_UP_THREAD:
+            other.join()
     yield srv
     srv.shutdown()
     srv.server_close()

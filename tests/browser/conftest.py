@@ -86,12 +86,15 @@ def page(browser):
 @pytest.fixture(scope="session")
 def explorer():
     """The explorer's server on a free port of 127.0.0.1, serving from a thread."""
-    from cditm.viz.explore import make_server
+    from cditm.viz.explore import WARM_UP_THREAD, make_server
 
     server = make_server(0)
     thread = threading.Thread(target=server.serve_forever, kwargs={"poll_interval": 0.05},
                               daemon=True)
     thread.start()
+    for other in threading.enumerate():  # warmed up: no compiling beside the tests
+        if other.name == WARM_UP_THREAD:
+            other.join()
     yield server
     server.shutdown()
     server.server_close()

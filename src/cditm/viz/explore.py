@@ -299,6 +299,10 @@ def _no_constant(name: str) -> Any:
     raise ValueError(f"{name} is not JSON")
 
 
+#: The name of the thread that loads the other laws' kernels while the explorer starts serving.
+WARM_UP_THREAD = "cditm-explore-warm-up"
+
+
 def warm_up(laws: tuple[str, ...] = ("damping",)) -> None:
     """Load the compiled kernels of ``laws`` (numba's disk cache) before the first request."""
     from cditm.simulate import simulate
@@ -317,7 +321,7 @@ def make_server(port: int = 0, warm: bool = True) -> ExplorerServer:
     if warm:
         warm_up()
         threading.Thread(target=warm_up, args=(tuple(n for n in law_names() if n != "damping"),),
-                         daemon=True).start()
+                         name=WARM_UP_THREAD, daemon=True).start()
     try:
         return ExplorerServer(port)
     except OSError as exc:
