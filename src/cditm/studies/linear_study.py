@@ -106,7 +106,7 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
            f"s. Free pendulum: period {free_t:.4f} s (2 pi sqrt(L_PD / g)), undamped.", "",
            "| case | natural period [s] | damped period [s] | damping ratio | damped period "
            "growth |", "|---|---|---|---|---|"]
-    out += [_mode_row(row) for row in study["modes"]]
+    out += [_mode_table_row(row) for row in study["modes"]]
     out += ["", f"- Swing period from the modes: **{study['period_verdict']}** (rule: the "
             f"damped in-plane period grows by more than {_pct(study['min_growth'])} at 4 and 8 "
             "deg roll). At infinitesimal motion the damper (c_damp = "
@@ -131,7 +131,7 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
     return out
 
 
-def _mode_row(row: dict[str, Any]) -> str:
+def _mode_table_row(row: dict[str, Any]) -> str:
     """One row of the modes table."""
     damped = "none (overdamped)" if row["damped_period_s"] is None else \
         f"{row['damped_period_s']:.4f}"
