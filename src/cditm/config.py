@@ -156,7 +156,7 @@ PARAMS: tuple[ParamSpec, ...] = (
               "damping gain of the eq. 24 law, all three taglines", lo=0.0, hi=1e6),
     # winch-driven taglines (eqs. 22-23; laws winch, winch-deadband, winch-tracking). Not in
     # the paper: assumed values for the lab rig (1.2 m jib, 25 kg payload, 8-51 N tensions),
-    # the same winch and rope on all three taglines (README, "Winch-driven taglines").
+    # the same winch and rope on all three taglines (docs/howto/winch.md).
     _pos("winch_r", 0.05, "m", "winch",
          "winch drum radius r (eq. 22; assumed: 0.1 m drum, 2.55 N m at 51 N)", hi=10.0),
     ParamSpec("winch_J", 2e-3, "kg m^2", "winch",

@@ -31,7 +31,7 @@ C1 and exact for cubics, and the rate agrees with the derivative of the value to
 accuracy (about 1e-5 of the rate amplitude for a clean sinusoid). Past the end of the
 record the ship is held at the last recorded pose with zero rates, and a warning says so.
 
-Cost: a 2-million-row record (1 kHz for 33 min) reads and fits in a few seconds (README).
+Cost: a 2-million-row record (1 kHz for 33 min) reads and fits in a few seconds.
 """
 
 from __future__ import annotations

@@ -188,7 +188,7 @@ def section_lines(study: dict[str, Any], figure: str) -> list[str]:
                 + ("" if e[k]["no_slack"] else " (slack)") for k in ("ideal", "winch")]
         lines.append(f"| `{law}` | {cell[0]} | {cell[1]} |")
     lines += ["", "A full search over pre-tension, band, gain and the knuckle jib's geometry: "
-              "`cditm optimize examples/optimize_76.toml` (README, \"Design by optimisation\").",
+              "`cditm optimize examples/optimize_76.toml` (the how-to docs/howto/design.md).",
               ""]
     return lines
 
