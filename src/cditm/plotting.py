@@ -1,8 +1,13 @@
-"""Figures (Agg backend). matplotlib is imported by the plotting modules only: this one and
-:mod:`cditm.studies.plotting`."""
+"""Figures (Agg backend). matplotlib is imported through :func:`_pyplot` only, by the plotting
+modules (this one, :mod:`cditm.plotting_linear`, :mod:`cditm.plotting_design`,
+:mod:`cditm.studies.plotting`, :mod:`cditm.operations.plotting`, :mod:`cditm.viz`).
+
+Every figure names its quantities through one table (:data:`QUANTITIES`, :func:`axis_label`)
+and colours each law the same in every panel (:data:`LAW_COLOURS`, :func:`law_colours`)."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -42,11 +47,146 @@ def _pyplot() -> Any:
     return plt
 
 
+# ---------------------------------------------------------------------------------------
+# one table of display names and units, one colour per law (every figure uses these)
+
+#: Display name and unit of each parameter, series and swept sea value plotted on an axis.
+QUANTITIES: dict[str, tuple[str, str]] = {
+    "theta1y_amp": ("roll amplitude θ1y", "deg"),
+    "theta1x_amp": ("pitch amplitude θ1x", "deg"),
+    "theta1y_freq": ("roll frequency", "rad/s"),
+    "theta1x_freq": ("pitch frequency", "rad/s"),
+    "F1s": ("static pre-tension F1s of tagline I", "N"),
+    "delta1": ("tension threshold δ1 of tagline I", "N"),
+    "c_damp": ("damping gain c_damp (eq. 24)", "N s/m"),
+    "L_PD": ("hoist cable length L_PD", "m"),
+    "L_O2D": ("main jib length L_O2D", "m"),
+    "theta2y": ("luff angle θ2y", "deg"),
+    "beta1": ("knuckle jib I angle β1", "deg"),
+    "beta2": ("knuckle jib II angle β2", "deg"),
+    "L_EF": ("knuckle jib I length L_EF", "m"),
+    "L_MN": ("knuckle jib II length L_MN", "m"),
+    "m_P": ("payload mass m_P", "kg"),
+    "psi_i": ("in-plane swing ψi", "deg"),
+    "psi_o": ("out-of-plane swing ψo", "deg"),
+    "psi_i_inertial": ("inertial in-plane swing ψi", "deg"),
+    "psi_o_inertial": ("inertial out-of-plane swing ψo", "deg"),
+    "theta1x": ("ship pitch θ1x", "deg"),
+    "theta1y": ("ship roll θ1y", "deg"),
+    "theta1z": ("ship yaw θ1z", "deg"),
+    "T1": ("tension T1 of tagline I", "N"),
+    "T2": ("tension T2 of tagline II", "N"),
+    "T3": ("tension T3 of tagline III", "N"),
+    "hs": ("significant wave height Hs", "m"),
+    "tp": ("peak period Tp", "s"),
+    "heading": ("wave heading", "deg"),
+    "seed": ("random seed", "-"),
+    "max_tension": ("largest tagline tension", "N"),
+    "peak_reduction": ("peak swing reduction", "-"),
+}
+
+#: The colour of each tension law, in every panel of every figure.
+LAW_COLOURS: dict[str, str] = {
+    "none": "#404040", "constant": "tab:blue", "damping": "tab:orange",
+    "winch": "tab:green", "winch-deadband": "tab:green", "winch-tracking": "tab:olive",
+    "velocity-crane": "tab:purple", "velocity-inertial": "tab:pink",
+    "velocity-crane-winch": "tab:brown", "velocity-inertial-winch": "#8c6d31",
+    "lqr-crane": "tab:cyan", "lqr-inertial": "tab:red", "lqr-crane-winch": "#393b79",
+    "lqr-inertial-winch": "#7b4173",
+}
+#: Series labels that stand for a law (the paper's with/without figures).
+LAW_ALIASES = {"without CDITM": "none", "with CDITM": "damping", "damping law": "damping",
+               "free pendulum": "none"}
+#: Further colours, for series that name no law (or a second series of one law).
+SPARE_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02",
+                 "#a6761d", "#17becf", "#bcbd22", "#9467bd")
+#: The colour of each tagline (tensions, bands, winch duty).
+TAGLINE_COLOURS = ("tab:blue", "tab:red", "tab:purple", "tab:brown")
+
+
+def law_of(label: str) -> str | None:
+    """The law a series label names (``law=damping, F1s=40``, ``damping: ...``,
+    ``damping/cditm``, ``with CDITM``), or None."""
+    text = str(label)
+    for alias, law in LAW_ALIASES.items():
+        if text.startswith(alias):
+            return law
+    found = re.search(r"law=([\w-]+)", text)
+    if found:
+        return found.group(1) if found.group(1) in LAW_COLOURS else None
+    head = re.split(r"[:/ (,]", text, maxsplit=1)[0]
+    return head if head in LAW_COLOURS else None
+
+
+def law_colours(labels: Any) -> dict[str, str]:
+    """One colour per label: its law's (:data:`LAW_COLOURS`), a spare one for a label naming
+    no law or a law already taken by an earlier label."""
+    out: dict[str, str] = {}
+    spare = iter(SPARE_COLOURS * 10)
+    used: set[str] = set()
+    for label in labels:
+        law = law_of(label)
+        colour = LAW_COLOURS[law] if law and LAW_COLOURS[law] not in used else next(spare)
+        used.add(colour)
+        out[label] = colour
+    return out
+
+
+def quantity(name: str) -> tuple[str, str]:
+    """Display name and unit of ``name`` (:data:`QUANTITIES`, else the parameter table)."""
+    if name in QUANTITIES:
+        return QUANTITIES[name]
+    from cditm.config import SPECS
+
+    if name in SPECS:
+        return f"{SPECS[name].meaning} {name}", SPECS[name].unit or "-"
+    return name.replace("_", " "), "-"
+
+
+def axis_label(name: str, unit: str | None = None, suffix: str = "") -> str:
+    """``'<display name><suffix> [<unit>]'`` of a parameter or series."""
+    display, default = quantity(name)
+    return f"{display}{suffix} [{unit or default}]"
+
+
+def drawn_lines(x: Any, lines: Any) -> list[tuple[str, Any]]:
+    """``lines`` (label, y) with equal curves kept once, their labels joined with ' = '."""
+    kept: list[list[Any]] = []
+    for label, y in lines:
+        y = np.asarray(y, dtype=float)
+        for entry in kept:
+            if entry[1].shape == y.shape and np.allclose(entry[1], y, rtol=1e-9, atol=1e-12,
+                                                         equal_nan=True):
+                entry[0] += f" = {label}"
+                break
+        else:
+            kept.append([label, y])
+    return [(label, y) for label, y in kept]
+
+
+def is_zero(values: Any, atol: float = ZERO_ATOL_DEG) -> bool:
+    """Whether every finite value is within ``atol`` of 0 (a panel not worth drawing)."""
+    arr = np.asarray(values, dtype=float)
+    arr = arr[np.isfinite(arr)]
+    return bool(arr.size) and bool(np.all(np.abs(arr) < atol))
+
+
+def scenario(excitation: Any) -> str:
+    """The scenario of a run for a title: the excitation's label (a sea state with Hs, Tp,
+    heading and seed; a regular motion with roll, pitch and period)."""
+    if isinstance(excitation, dict):
+        return str(excitation.get("label", excitation.get("excitation", "")))
+    return str(excitation)
+
+
 def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
     """Swing angles (crane frame, and inertial dashed), tensions and the ship motion.
 
-    The bottom panel shows the ship's pitch and roll [deg] (and yaw, and translations [m] on a
-    second axis, when the motion has them): the excitation that drove the run.
+    The tension panel shades each tagline's eq. 24 band (taglines with equal tension and band
+    drawn once, named together); a winch law adds panels of the winch torque, drum speed and
+    power. Series identically 0 are named in the legend, not drawn. The bottom panel shows
+    the ship's pitch and roll [deg] (and yaw, and translations [m] on a second axis, when the
+    motion has them): the excitation that drove the run.
 
     Parameters
     ----------
@@ -55,58 +195,131 @@ def plot_swing(result: Any, path: str | Path, title: str | None = None) -> Path:
     path : str or Path
         Output file (.png, .pdf or .svg), written atomically.
     title : str, optional
-        Figure title; default names the law and excitation.
+        Figure title; default names the law and the scenario (:func:`scenario`).
     """
     path = check_figure_path(path)
     plt = _pyplot()
-    t = result.t
-    fig, (ax_swing, ax_tension, ax_ship) = plt.subplots(
-        3, 1, figsize=(11, 8.5), sharex=True, gridspec_kw={"height_ratios": [3, 3, 2]})
-    colours = {"psi_i": "tab:blue", "psi_o": "tab:orange"}
-    for name, colour in colours.items():
-        ax_swing.plot(t, snap_zero(result[name]), color=colour, lw=1.4,
-                      label=f"{name} (crane frame)")
-        ax_swing.plot(t, snap_zero(result[f"{name}_inertial"]), color=colour, lw=1.0, ls="--",
-                      label=f"{name} (inertial)")
-    ax_swing.axvspan(*result.window, color="0.93", zorder=0, label="evaluation window")
-    ax_swing.set_ylabel("swing angle [deg]")
-    ax_swing.grid(alpha=0.3)
-    ax_swing.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
-    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for k, name in enumerate(result.tagline_names):
-        colour = cycle[k % len(cycle)]
-        ax_tension.plot(t, result[f"T{k + 1}"], lw=1.2, color=colour,
-                        ls="--" if k == 2 and result.config.mechanism.kind == "cditm" else "-",
-                        label=f"T{k + 1} (tagline {name})")
-        if result.statics is not None:
-            f, d = result.statics.F_s[k], result.statics.delta[k]
-            ax_tension.axhspan(f - d, f + d, color=colour, alpha=0.08,
-                               label=f"eq. 24 band of {name}")
-    for name, label in (("theta1x", "pitch theta1x"), ("theta1y", "roll theta1y"),
-                        ("theta1z", "yaw theta1z")):
-        if name in result.data:
-            ax_ship.plot(t, snap_zero(result[name]), lw=1.1, label=label)
-    ax_ship.set_ylabel("ship angle [deg]")
-    ax_ship.grid(alpha=0.3)
-    moves = [n for n in ("sway", "surge", "heave") if n in result.data]
-    if moves:
-        ax_move = ax_ship.twinx()
-        for name in moves:
-            ax_move.plot(t, result[name], lw=0.9, ls=":", label=f"{name} [m]")
-        ax_move.set_ylabel("translation [m]")
-        ax_move.legend(loc="lower left", bbox_to_anchor=(1.08, 0.0), fontsize=8)
-    # with a translation axis on the right, keep the legend clear of its tick labels
-    ax_ship.legend(loc="upper left", bbox_to_anchor=(1.08 if moves else 1.01, 1.0), fontsize=8)
-    ax_ship.set_xlabel("time t [s]")
-    ax_tension.set_ylabel("tagline tension [N]")
-    ax_tension.grid(alpha=0.3)
-    ax_tension.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    winch = [name for name in WINCH_SERIES if f"{name}1" in result.data]
+    ratios = [3, 3] + [1.6] * len(winch) + [2]
+    fig, axes = plt.subplots(len(ratios), 1, figsize=(11, 2.8 * sum(ratios) / 3 + 0.5),
+                             sharex=True, gridspec_kw={"height_ratios": ratios})
+    _swing_panel(axes[0], result)
+    _tension_panel(axes[1], result)
+    for ax, name in zip(axes[2:-1], winch, strict=True):
+        _winch_panel(ax, result, name)
+    _ship_panel(axes[-1], result)
+    axes[-1].set_xlabel("time t [s]")
     if title is None:
-        title = (f"cditm: tension law '{result.law.get('law')}', "
-                 f"{result.excitation.get('label', result.excitation.get('excitation'))}")
+        title = (f"cditm simulate: tension law '{result.law.get('law')}', "
+                 f"{scenario(result.excitation)}")
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return save_figure(fig, path, dpi=120)
+
+
+#: Winch series of a winch-law run: data prefix -> (display name, unit).
+WINCH_SERIES = {"tau": ("winch torque", "N m"), "dq": ("drum speed", "deg/s"),
+                "P_winch": ("winch power", "W")}
+_LEGEND = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "fontsize": 8,
+           "borderaxespad": 0.0}
+
+
+def _zero_note(ax: Any, names: list[str]) -> None:
+    """A legend entry naming the series that are identically 0 (not drawn)."""
+    if names:
+        ax.plot([], [], " ", label=f"{', '.join(names)}: 0 throughout (not drawn)")
+
+
+def _swing_panel(ax: Any, result: Any) -> None:
+    t, zero = result.t, []
+    for name, colour in (("psi_i", "tab:blue"), ("psi_o", "tab:orange")):
+        short = quantity(name)[0].split()[-1]
+        for key, style, frame in ((name, "-", "crane frame"),
+                                  (f"{name}_inertial", "--", "inertial")):
+            y = snap_zero(result[key])
+            if is_zero(y):
+                zero.append(f"{short} ({frame})")
+                continue
+            ax.plot(t, y, color=colour, lw=1.4 if style == "-" else 1.0, ls=style,
+                    label=f"{quantity(name)[0]} ({frame})")
+    _zero_note(ax, zero)
+    ax.axvspan(*result.window, color="0.93", zorder=0,
+               label=f"evaluation window {result.window[0]:g}-{result.window[1]:g} s")
+    ax.set_ylabel("swing angle ψ [deg]")
+    ax.grid(alpha=0.3)
+    ax.legend(**_LEGEND)
+
+
+def _tagline_groups(result: Any, prefix: str = "T") -> list[tuple[list[int], np.ndarray]]:
+    """Taglines grouped by equal series ``prefix<k>``: (indices, series)."""
+    groups: list[tuple[list[int], np.ndarray]] = []
+    for k in range(len(result.tagline_names)):
+        y = np.asarray(result[f"{prefix}{k + 1}"], dtype=float)
+        for ks, first in groups:
+            if np.allclose(first, y, rtol=1e-9, atol=1e-9):
+                ks.append(k)
+                break
+        else:
+            groups.append(([k], y))
+    return groups
+
+
+def _tension_panel(ax: Any, result: Any) -> None:
+    names, t = result.tagline_names, result.t
+    bands: dict[tuple[float, float], list[int]] = {}
+    for ks, y in _tagline_groups(result):
+        colour = TAGLINE_COLOURS[ks[0] % len(TAGLINE_COLOURS)]
+        ax.plot(t, y, lw=1.2, color=colour,
+                label=" = ".join(f"T{k + 1}" for k in ks)
+                + f" (tagline{'s' if len(ks) > 1 else ''} {', '.join(names[k] for k in ks)})")
+    if result.statics is not None:
+        for k in range(len(names)):
+            f, d = float(result.statics.F_s[k]), float(result.statics.delta[k])
+            bands.setdefault((round(f - d, 9), round(f + d, 9)), []).append(k)
+    for (lo, hi), ks in bands.items():
+        colour = TAGLINE_COLOURS[ks[0] % len(TAGLINE_COLOURS)]
+        ax.axhspan(lo, hi, color=colour, alpha=0.10,
+                   label=f"eq. 24 band of {', '.join(names[k] for k in ks)} "
+                         f"({lo:.4g}-{hi:.4g} N)")
+    ax.set_ylabel("tagline tension T [N]")
+    ax.grid(alpha=0.3)
+    ax.legend(**_LEGEND)
+
+
+def _winch_panel(ax: Any, result: Any, prefix: str) -> None:
+    label, unit = WINCH_SERIES[prefix]
+    names = result.tagline_names
+    for ks, y in _tagline_groups(result, prefix):
+        ax.plot(result.t, y, lw=1.0, color=TAGLINE_COLOURS[ks[0] % len(TAGLINE_COLOURS)],
+                label=f"winch{'es' if len(ks) > 1 else ''} of {', '.join(names[k] for k in ks)}")
+    ax.set_ylabel(f"{label} [{unit}]")
+    ax.grid(alpha=0.3)
+    ax.legend(**_LEGEND)
+
+
+def _ship_panel(ax: Any, result: Any) -> None:
+    t, zero = result.t, []
+    for name, colour in (("theta1x", "tab:green"), ("theta1y", "tab:brown"),
+                         ("theta1z", "tab:gray")):
+        if name not in result.data:
+            continue
+        y = snap_zero(result[name])
+        if is_zero(y):
+            zero.append(quantity(name)[0])
+            continue
+        ax.plot(t, y, lw=1.1, color=colour, label=quantity(name)[0])
+    _zero_note(ax, zero)
+    ax.set_ylabel("ship angle [deg]")
+    ax.grid(alpha=0.3)
+    moves = [n for n in ("sway", "surge", "heave") if n in result.data]
+    if moves:
+        ax_move = ax.twinx()
+        for name in moves:
+            ax_move.plot(t, result[name], lw=0.9, ls=":", label=f"ship {name} [m]")
+        ax_move.set_ylabel("ship translation [m]")
+        ax_move.legend(loc="lower left", bbox_to_anchor=(1.08, 0.0), fontsize=8)
+    # with a translation axis on the right, keep the legend clear of its tick labels
+    ax.legend(loc="upper left", bbox_to_anchor=(1.08 if moves else 1.01, 1.0), fontsize=8)
 
 
 def save_figure(fig: Any, path: str | Path, dpi: int = 120, option: str = "--plot",
