@@ -239,7 +239,8 @@ def test_figure_texts_stay_inside_the_figure(tmp_path, monkeypatch):
         _, kind, args, kwargs = _jobs(tmp_path)[key]
         ps.render(kind, args, kwargs)
     x, lines = _sweep(5)
-    ps.plot_sweep(x, lines * 20, tmp_path / "many.png", "F1s [N]", title="many")
+    many = [(f"F1s={k}", {n: (1 + k) * v for n, v in lines[0][1].items()}) for k in range(20)]
+    ps.plot_sweep(x, many, tmp_path / "many.png", "F1s [N]", title="many")
     for fig in figs:
         box = fig.bbox
         renderer = fig.canvas.get_renderer()

@@ -249,14 +249,15 @@ def _sweep_lines(n, noise=0.0):
     return x, lines
 
 
-def test_sweep_figure_with_many_lines_has_a_colorbar_not_a_huge_legend(captured, tmp_path):
+def test_sweep_figure_with_many_lines_of_one_law_has_a_colorbar_not_a_huge_legend(
+        captured, tmp_path):
     from cditm.studies.plotting import MAX_LEGEND_LINES, plot_sweep
 
     x, lines = _sweep_lines(60)
     plot_sweep(x, lines, tmp_path / "s.png", "F1s [N]")
     (fig,) = captured
     assert not fig.legends and all(ax.get_legend() is None for ax in fig.axes)
-    assert len(fig.axes) == 5  # 2 x 2 panels and the colorbar
+    assert len(fig.axes) == 3  # 1 x 2 panels (psi_o is 0: dropped) and the colorbar
     cbar = fig.axes[-1]
     labels = [t.get_text() for t in cbar.get_yticklabels()]
     assert 2 <= len(labels) <= MAX_LEGEND_LINES + 1
@@ -285,11 +286,10 @@ def test_round_off_swing_is_plotted_as_zero(captured, tmp_path):
     x, lines = _sweep_lines(2, noise=1e-15)
     plot_sweep(x, lines, tmp_path / "s.png", "F1s [N]")
     (fig,) = captured
-    for ax in fig.axes[2:4]:  # the psi_o panels
-        for line in ax.get_lines():
-            assert np.all(line.get_ydata() == 0)
-        lo, hi = ax.get_ylim()
-        assert hi - lo > 1e-3  # not an axis scaled to round-off
+    # psi_o is round-off on every line: its panels are dropped, and the title says so
+    assert len(fig.axes) == 2
+    assert "out-of-plane swing ψo 0 on every line" in fig._suptitle.get_text()
+    assert all("ψi" in ax.get_title() for ax in fig.axes)
 
 
 def test_comparison_legends_are_outside_and_name_the_window(captured, tmp_path):

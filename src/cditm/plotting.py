@@ -149,19 +149,46 @@ def axis_label(name: str, unit: str | None = None, suffix: str = "") -> str:
     return f"{display}{suffix} [{unit or default}]"
 
 
-def drawn_lines(x: Any, lines: Any) -> list[tuple[str, Any]]:
-    """``lines`` (label, y) with equal curves kept once, their labels joined with ' = '."""
-    kept: list[list[Any]] = []
-    for label, y in lines:
-        y = np.asarray(y, dtype=float)
-        for entry in kept:
-            if entry[1].shape == y.shape and np.allclose(entry[1], y, rtol=1e-9, atol=1e-12,
-                                                         equal_nan=True):
-                entry[0] += f" = {label}"
+def merge_labels(labels: list[str]) -> str:
+    """One label for equal curves: ``law=none (equal for delta1=8, 16)`` when the labels are
+    ``key=value`` lists differing in some keys, else the labels joined with ' = '."""
+    labels = list(dict.fromkeys(labels))
+    pairs = _key_values(labels)
+    if len(labels) == 1 or pairs is None:
+        more = f" and {len(labels) - 3} more" if len(labels) > 3 else ""
+        return " = ".join(labels[:3]) + more
+    keys = list(pairs[0])
+    same = [k for k in keys if len({p[k] for p in pairs}) == 1]
+    differ = [k for k in keys if k not in same]
+    head = ", ".join(f"{k}={pairs[0][k]}" for k in same)
+    tail = "; ".join(f"{k}=" + ", ".join(dict.fromkeys(p[k] for p in pairs)) for k in differ)
+    return f"{head} (equal for {tail})" if head else f"equal for {tail}"
+
+
+def _key_values(labels: list[str]) -> list[dict[str, str]] | None:
+    """``k=v, ...`` labels as dicts with the same keys, or None when they are not."""
+    try:
+        pairs = [dict(item.split("=", 1) for item in label.split(", ")) for label in labels]
+    except ValueError:
+        return None
+    return pairs if all(list(p) == list(pairs[0]) for p in pairs) else None
+
+
+def coinciding(items: Any, key: Any) -> list[tuple[list[int], Any]]:
+    """Indices of ``items`` grouped by equal ``key(item)`` arrays (first-seen order), with
+    the first item of each group."""
+    groups: list[tuple[list[int], Any, Any]] = []
+    for i, item in enumerate(items):
+        arrays = [np.asarray(a, dtype=float) for a in key(item)]
+        for idx, _, first in groups:
+            if all(a.shape == b.shape and np.allclose(a, b, rtol=1e-9, atol=1e-12,
+                                                      equal_nan=True)
+                   for a, b in zip(first, arrays, strict=True)):
+                idx.append(i)
                 break
         else:
-            kept.append([label, y])
-    return [(label, y) for label, y in kept]
+            groups.append(([i], item, arrays))
+    return [(idx, item) for idx, item, _ in groups]
 
 
 def is_zero(values: Any, atol: float = ZERO_ATOL_DEG) -> bool:

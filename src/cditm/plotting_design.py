@@ -22,6 +22,27 @@ def _axes_metrics(outcome: Any) -> tuple[str, str]:
     return names[0], names[1]
 
 
+#: Display names of the design metrics' parts (``psi_i_max`` -> maximum in-plane swing ψi).
+_SWINGS = {"psi_i": "in-plane swing ψi", "psi_o": "out-of-plane swing ψo"}
+_STATS = {"max": "maximum", "range": "variation range", "rms": "RMS", "peak": "peak",
+          "min": "minimum"}
+
+
+def metric_label(metric: str, unit: str, suffix: str = "") -> str:
+    """Axis label of a design metric, by name and unit ('-' for a ratio)."""
+    from cditm.plotting import QUANTITIES
+
+    text = QUANTITIES[metric][0] if metric in QUANTITIES else None
+    for swing, name in _SWINGS.items():
+        if text is None and metric.startswith(f"{swing}_"):
+            rest = metric[len(swing) + 1:]
+            frame = " (inertial)" if rest.startswith("inertial_") else ""
+            stat = rest.removeprefix("inertial_")
+            text = f"{_STATS.get(stat, stat.replace('_', ' '))} {name}{frame}"
+    text = text or metric.replace("_", " ")
+    return f"{text}{suffix} [{unit or '-'}]"
+
+
 def plot_search(outcome: Any, path: str | Path) -> Path:
     """Every design the search evaluated in the plane of two metrics (worst scenario), the
     feasible ones, their non-dominated front and the best design.
@@ -49,7 +70,7 @@ def plot_search(outcome: Any, path: str | Path) -> Path:
             ok.append(bool(b.feasible[i]))
     xs, ys, ok = np.array(xs), np.array(ys), np.array(ok)
     finite = np.isfinite(xs) & np.isfinite(ys)
-    fig, ax = plt.subplots(figsize=(8, 5.5))
+    fig, ax = plt.subplots(figsize=(9.5, 5.5))
     bad = finite & ~ok
     ax.scatter(xs[bad], ys[bad], s=8, color="0.7", label="infeasible")
     good = finite & ok
@@ -74,14 +95,10 @@ def plot_search(outcome: Any, path: str | Path) -> Path:
                     if bound is not None:
                         line(bound, color="k", ls="--", lw=0.8)
 
-    def label(m: str) -> str:
-        u = unit(m)
-        return f"{m} [{u}]" if u else m
-
-    ax.set_xlabel(label(mx) + " (worst scenario)")
-    ax.set_ylabel(label(my) + " (worst scenario)")
+    ax.set_xlabel(metric_label(mx, unit(mx), " (worst scenario)"))
+    ax.set_ylabel(metric_label(my, unit(my), " (worst scenario)"))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     spec = outcome.spec
     ax.set_title(f"cditm optimize: {spec.algorithm.method}, law {spec.law}, "
                  f"{outcome.archive.evaluations} designs; dashed: constraint bounds",
@@ -107,9 +124,12 @@ def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
     path : str or Path
         Output figure, written atomically.
     """
+    from cditm.plotting import law_colours
+
     path = check_figure_path(path, "figure")
     plt = _pyplot()
-    fig, axes = plt.subplots(len(rolls), len(geometries), figsize=(5.2 * len(geometries),
+    colours = law_colours(laws)
+    fig, axes = plt.subplots(len(rolls), len(geometries), figsize=(5.2 * len(geometries) + 1.6,
                                                                    3.6 * len(rolls)),
                              sharex=True, sharey=True, squeeze=False)
     for r, roll in enumerate(rolls):
@@ -120,15 +140,17 @@ def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
                 if pts:
                     ax.plot([p["max_tension"] for p in pts],
                             [100 * p["reduction"] for p in pts], "-o", ms=3, lw=1.2,
-                            label=law)
-            ax.axhline(100 * threshold, color="k", ls="--", lw=0.8)
+                            label=law, color=colours[law])
+            ax.axhline(100 * threshold, color="k", ls="--", lw=0.8,
+                       label=f"paper: > {100 * threshold:.0f} % reduction")
             ax.set_title(f"{geo}, roll {roll:g} deg", fontsize=9)
             ax.grid(alpha=0.3)
             if g == 0:
-                ax.set_ylabel("peak psi_i reduction [%]")
+                ax.set_ylabel("peak in-plane swing ψi reduction [%]")
             if r == len(rolls) - 1:
                 ax.set_xlabel("max tagline tension [N]")
-    axes[0][0].legend(fontsize=7)
+    axes[0][-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                       borderaxespad=0.0)
     fig.suptitle("What it takes: peak crane-frame swing reduction against the largest tagline "
                  "tension (non-dominated designs per law; dashed: the paper's 76 %)",
                  fontsize=9)

@@ -115,6 +115,25 @@ def register(sub: Any) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="overlay of measured and simulated")
 
 
+def _scenario(excitation: Any, config: Any) -> str:
+    """The excitation of a run for a figure's title: Hs, Tp, heading, seed of a sea state;
+    roll, pitch and period of a regular motion."""
+    from cditm.excitation import RegularMotion
+
+    return str((excitation or RegularMotion.from_config(config)).describe().get("label", ""))
+
+
+def _sweep_scenario(config: Any, excitation: Any, swept: list[str]) -> str:
+    """The excitation of a sweep, for its figures' titles (what is swept said so)."""
+    from cditm.excitation import RegularMotion
+
+    if excitation is None and any(n in ("seed", "hs", "tp", "heading") for n in swept):
+        return f"irregular sea, {', '.join(swept)} swept"
+    label = str((excitation or RegularMotion.from_config(config)).describe().get("label", ""))
+    moving = [n for n in swept if n in ("theta1x_amp", "theta1y_amp", "omega")]
+    return label + (f" ({', '.join(moving)} swept)" if moving else "")
+
+
 def _laws_list(text: str) -> list[str]:
     from cditm.config import unknown_name_message
     from cditm.errors import ConfigError
@@ -189,7 +208,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return EXIT_INTERRUPTED
     header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
-                                      plot=not args.no_plot, partial=interrupted)
+                                      plot=not args.no_plot, partial=interrupted,
+                                      scenario=_sweep_scenario(config, excitation, swept))
     if args.json:
         print_json({"header": header, "rows": rows, "files": files,
                     "interrupted": interrupted})
@@ -288,13 +308,15 @@ def cmd_compare(args: argparse.Namespace) -> int:
         from cditm.studies.plotting import plot_comparison
 
         plot_comparison(comp.t, comp.series, args.plot, comp.window,
-                        f"cditm compare: {', '.join(comp.metrics)}")
+                        f"cditm compare: {', '.join(comp.metrics)}; "
+                        + _scenario(excitation, config))
     if args.plot_reduction:
         from cditm.studies.plotting import plot_reduction
 
         bars = [{k: math.nan if v is None else v for k, v in row.items()
                  if k not in ("status", "message")} for row in rows]
-        plot_reduction(bars, args.plot_reduction, "reduction = 1 - with/without (law none)")
+        plot_reduction(bars, args.plot_reduction, "reduction = 1 - with/without (law none); "
+                       + _scenario(excitation, config))
     stopped = comp.stopped()
     runs = {law: {"status": "stopped" if law in stopped else "finished",
                   "message": comp.messages.get(law, "finished")} for law in comp.metrics}

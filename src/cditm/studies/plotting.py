@@ -12,6 +12,7 @@ draw. :func:`render` draws a figure from a picklable job, for a process pool
 
 from __future__ import annotations
 
+import textwrap
 import time
 from collections.abc import Sequence
 from pathlib import Path
@@ -19,9 +20,21 @@ from typing import Any
 
 import numpy as np
 
-from cditm.plotting import ZERO_ATOL_DEG, _pyplot, save_figure, snap_zero
+from cditm.plotting import (
+    LAW_COLOURS,
+    ZERO_ATOL_DEG,
+    _pyplot,
+    coinciding,
+    is_zero,
+    law_colours,
+    law_of,
+    merge_labels,
+    quantity,
+    save_figure,
+    snap_zero,
+)
 
-SWING_LABELS = {"psi_i": "in-plane swing psi_i", "psi_o": "out-of-plane swing psi_o"}
+SWING_LABELS = {name: quantity(name)[0] for name in ("psi_i", "psi_o")}
 DPI = 90  # the studies' figures: created and written at this resolution
 TICK_PAD_IN = 0.10  # tick length and padding to the tick labels [in]
 TICK_LABEL_IN = 0.15  # height of a tick label at the default 10 pt font [in]
@@ -164,46 +177,108 @@ def _left_in(axes: Sequence[Any]) -> float:
 def plot_sweep(x: Sequence[float], lines: Sequence[tuple[str, dict[str, Any]]],
                path: str | Path, xlabel: str, swings: Sequence[str] = ("psi_i", "psi_o"),
                title: str = "", inertial: bool = False,
-               max_legend: int = MAX_LEGEND_LINES) -> Path:
+               max_legend: int = MAX_LEGEND_LINES,
+               paper: Sequence[tuple[float, str]] = ()) -> Path:
     """Maximum and variation range of each swing against a swept parameter (Figs. 4-15).
 
     ``lines`` holds ``(label, metrics)`` pairs, one per excitation/law case, where
     ``metrics["psi_i_max"]`` etc. are arrays over ``x``. With ``inertial`` the inertial swing
-    is drawn dashed in the same colour. Values with ``|x| < 1e-9`` deg are drawn as 0. Up to
-    ``max_legend`` lines get a legend below the axes; more lines are coloured by a colormap
-    with a colorbar that names some of them (the figure notes how many lines there are).
+    is drawn dashed in the same colour. Values with ``|x| < 1e-9`` deg are drawn as 0; a
+    swing that is 0 on every line loses its panels (the title says so). Lines equal on every
+    panel are drawn once under a merged label. Each law keeps its colour
+    (:data:`cditm.plotting.LAW_COLOURS`). Up to ``max_legend`` lines get a legend below the
+    axes; more lines of one law are coloured by a discrete colormap with a colorbar naming
+    some of them; more lines of several laws keep the law's colour, lighter to darker in
+    line order. ``paper`` marks ``(x, text)`` values the paper states (dotted lines).
     """
     plt = _pyplot()
+    lines, dropped = _sweep_content(lines, swings, inertial)
+    swings = [s for s in swings if s not in dropped] or list(swings[:1])
+    laws = {law_of(label) for label, _ in lines}
     many = len(lines) > max_legend
-    fig, axes = _figure(("sweep", len(swings)), not many, lambda: plt.subplots(
-        len(swings), 2, figsize=(10.5 if many else 9.5, 3.0 * len(swings)), squeeze=False,
-        dpi=DPI))
-    colours = _sweep_colours(plt, len(lines), many)
+    bar = many and len(laws) == 1
+    fig, axes = _figure(("sweep", len(swings)), not bar, lambda: plt.subplots(
+        len(swings), 2, figsize=(10.5 if bar else 9.5, 3.0 * len(swings) + 0.4 * many),
+        squeeze=False, dpi=DPI))
+    colours = _sweep_colours(plt, [label for label, _ in lines], bar)
     for row, swing in enumerate(swings):
         for col, metric in enumerate(("max", "range")):
             _sweep_panel(axes[row, col], x, lines, swing, metric, colours, inertial, many,
-                         xlabel)
-    cbar, right = _sweep_colorbar(fig, lines, colours, inertial) if many else (None, EDGE_IN)
-    bottom = 0.0 if many else _sweep_legend(fig, axes)
-    if title:
-        fig.suptitle(title, fontsize=10, y=1.0 - EDGE_IN / fig.get_figheight(), va="top")
-    _place_grid(fig, axes, right, bottom, SUPTITLE_IN if title else 0.0)
-    if cbar is not None:
-        _align_colorbar(fig, axes, cbar)
+                         xlabel, paper)
+    _sweep_layout(fig, axes, lines, colours, inertial, bar, _sweep_title(title, dropped))
     return _save(fig, path)
 
 
-def _sweep_colours(plt: Any, n: int, many: bool) -> list[Any]:
-    if many:
+def _sweep_title(title: str, dropped: Sequence[str]) -> str:
+    if not dropped:
+        return title
+    return (f"{title}\n" if title else "") + ", ".join(
+        SWING_LABELS.get(s, s) for s in dropped) + " 0 on every line: panels not drawn"
+
+
+def _sweep_layout(fig: Any, axes: np.ndarray, lines: Sequence[tuple[str, Any]],
+                  colours: list[Any], inertial: bool, bar: bool, title: str) -> None:
+    """The legend (or colorbar) and title, and the axes placed around them."""
+    cbar, right = _sweep_colorbar(fig, lines, colours, inertial) if bar else (None, EDGE_IN)
+    bottom = 0.0 if bar else _sweep_legend(fig, axes)
+    if title:
+        fig.suptitle(title, fontsize=10, y=1.0 - EDGE_IN / fig.get_figheight(), va="top")
+    _place_grid(fig, axes, right, bottom,
+                SUPTITLE_IN * (1 + title.count("\n")) if title else 0.0)
+    if cbar is not None:
+        _align_colorbar(fig, axes, cbar)
+
+
+def _sweep_content(lines: Sequence[tuple[str, dict[str, Any]]], swings: Sequence[str],
+                   inertial: bool) -> tuple[list[tuple[str, dict[str, Any]]], list[str]]:
+    """The lines to draw (equal ones once, labels merged) and the swings 0 on every line."""
+    present = _metric_keys(lines, swings, inertial)
+    groups = coinciding(lines, lambda line: [snap_zero(line[1][k]) for k in present])
+    merged = [(merge_labels([lines[i][0] for i in idx]), item[1]) for idx, item in groups]
+    dropped = [s for s in swings if _all_zero(lines, [k for k in present
+                                                      if k.startswith(f"{s}_")])]
+    return merged, dropped if len(dropped) < len(swings) else []
+
+
+def _metric_keys(lines: Sequence[tuple[str, dict[str, Any]]], swings: Sequence[str],
+                 inertial: bool) -> list[str]:
+    """The metrics the panels draw that every line has."""
+    frames = ("", "_inertial") if inertial else ("",)
+    keys = [f"{s}{frame}_{m}" for s in swings for frame in frames for m in ("max", "range")]
+    return [k for k in keys if all(k in m for _, m in lines)]
+
+
+def _all_zero(lines: Sequence[tuple[str, dict[str, Any]]], keys: Sequence[str]) -> bool:
+    """Whether every line's ``keys`` are 0 throughout (to within round-off)."""
+    return bool(keys) and all(is_zero(snap_zero(m[k])) for _, m in lines for k in keys)
+
+
+def _sweep_colours(plt: Any, labels: list[str], bar: bool) -> list[Any]:
+    """A colour per line: a discrete colormap (one law, many lines), else the law colours,
+    lighter to darker for further lines of one law."""
+    n = len(labels)
+    if bar:
         cmap = plt.get_cmap("viridis")
         return [cmap(k / max(n - 1, 1)) for k in range(n)]
-    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    return [cycle[k % len(cycle)] for k in range(n)]
+    from matplotlib.colors import to_rgb
+
+    base = law_colours(labels)
+    per_law: dict[str | None, list[int]] = {}
+    for k, label in enumerate(labels):
+        per_law.setdefault(law_of(label) if law_of(label) in LAW_COLOURS else label,
+                           []).append(k)
+    out: list[Any] = [None] * n
+    for ks in per_law.values():
+        rgb = np.array(to_rgb(base[labels[ks[0]]]))
+        for j, k in enumerate(ks):
+            light = 0.6 * (1 - j / (len(ks) - 1)) if len(ks) > 1 else 0.0  # 0: the law's own
+            out[k] = tuple(rgb + (1 - rgb) * light)
+    return out
 
 
 def _sweep_panel(ax: Any, x: Sequence[float], lines: Sequence[tuple[str, dict[str, Any]]],
                  swing: str, metric: str, colours: list[Any], inertial: bool, many: bool,
-                 xlabel: str) -> None:
+                 xlabel: str, paper: Sequence[tuple[float, str]] = ()) -> None:
     """One panel: ``swing``'s ``metric`` of every line (and the inertial one, dashed)."""
     drawn = []
     for k, (label, metrics) in enumerate(lines):
@@ -217,12 +292,14 @@ def _sweep_panel(ax: Any, x: Sequence[float], lines: Sequence[tuple[str, dict[st
             drawn.append(yi)
             ax.plot(x, yi, "s--", ms=2.5, lw=1.0, color=colours[k], alpha=0.7,
                     label=f"{label} (inertial)")
+    for value, text in paper:
+        ax.axvline(value, color="k", ls=":", lw=1.2, label=text)
     _mark_all_zero(ax, drawn)
-    name = "maximum value" if metric == "max" else "variation range"
+    name = "maximum" if metric == "max" else "variation range"
     # y given: the title stays at the top of the axes (matplotlib's search for top-side
     # ticks in the way costs a tenth of the figure; there are none)
     ax.set_title(f"{SWING_LABELS.get(swing, swing)}: {name}", fontsize=9, y=1.0)
-    ax.set_ylabel("[deg]")
+    ax.set_ylabel(f"{quantity(swing)[0].split()[-1]} {name} [deg]")
     ax.set_xlabel(xlabel)
     ax.grid(alpha=0.3)
 
@@ -309,11 +386,16 @@ def _grid_once(fig: Any, axes: np.ndarray, right_in: float, bottom_in: float,
 
 def plot_comparison(t: np.ndarray, series: dict[str, dict[str, np.ndarray]], path: str | Path,
                     window: tuple[float, float] | None = None, title: str = "",
-                    band: tuple[float, float] | None = None) -> Path:
+                    band: tuple[float, float] | None = None,
+                    paper_reduction: float | None = None) -> Path:
     """Overlaid crane-frame (and inertial) in-plane swing and tension II per law.
 
     Legends sit outside the axes, to the right, so they never cover a curve; the grey
-    shading is the evaluation window and is named in the legend.
+    shading is the evaluation window and is named in the legend. Each law keeps its colour
+    in both panels (:func:`cditm.plotting.law_colours`). ``paper_reduction`` (the paper's
+    "peaks reduced by more than 76 %"): dotted lines at that fraction below the largest and
+    smallest swing without CDITM (law ``none``) in the window, where the paper puts the
+    swing with CDITM.
     """
     plt = _pyplot()
     with_tension = any("T2" in s and np.any(s["T2"] > 0) for s in series.values())
@@ -321,23 +403,27 @@ def plot_comparison(t: np.ndarray, series: dict[str, dict[str, np.ndarray]], pat
         2 if with_tension else 1, 1, figsize=(11.5, 6 if with_tension else 3.6), sharex=True,
         squeeze=False, dpi=DPI))
     ax = axes[0, 0]
+    colours = law_colours(series)
     for law, s in series.items():
-        (line,) = ax.plot(t, snap_zero(s["psi_i"]), lw=1.3, label=f"{law}: psi_i (crane frame)")
+        ax.plot(t, snap_zero(s["psi_i"]), lw=1.3, color=colours[law],
+                label=f"{law}: ψi (crane frame)")
         if "psi_i_inertial" in s:
-            ax.plot(t, snap_zero(s["psi_i_inertial"]), lw=0.9, ls="--", color=line.get_color(),
-                    label=f"{law}: psi_i (inertial)")
+            ax.plot(t, snap_zero(s["psi_i_inertial"]), lw=0.9, ls="--", color=colours[law],
+                    label=f"{law}: ψi (inertial)")
     if window is not None:
         for k, a in enumerate(axes[:, 0]):
             a.axvspan(*window, color="0.92", zorder=0,
                       label=f"evaluation window {window[0]:g}-{window[1]:g} s" if k == 0
                       else None)
-    ax.set_ylabel("in-plane swing [deg]")
+    if paper_reduction is not None:
+        _paper_peaks(ax, t, series, window, paper_reduction)
+    ax.set_ylabel("in-plane swing ψi [deg]")
     ax.grid(alpha=0.3)
     legend = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "fontsize": 8,
               "borderaxespad": 0.0}
     legends = [ax.legend(**legend)]
     if with_tension:
-        legends.append(_tension_panel(axes[1, 0], t, series, band, legend))
+        legends.append(_tension_panel(axes[1, 0], t, series, band, legend, colours))
     axes[-1, 0].set_xlabel("time t [s]")
     if title:
         fig.suptitle(title, fontsize=10, y=1.0 - EDGE_IN / fig.get_figheight(), va="top")
@@ -345,16 +431,35 @@ def plot_comparison(t: np.ndarray, series: dict[str, dict[str, np.ndarray]], pat
     return _save(fig, path)
 
 
+def _paper_peaks(ax: Any, t: np.ndarray, series: dict[str, dict[str, np.ndarray]],
+                 window: tuple[float, float] | None, reduction: float) -> None:
+    """The paper's claim on the swing with CDITM: peaks ``reduction`` below those without."""
+    base = next((s for law, s in series.items() if law_of(law) == "none"), None)
+    if base is None:
+        return
+    mask = np.ones(t.size, bool) if window is None else (t >= window[0]) & (t <= window[1])
+    y = np.asarray(base["psi_i"])[mask]
+    if not y.size:
+        return
+    keep = 1.0 - reduction
+    for k, peak in enumerate((float(np.max(y)), float(np.min(y)))):
+        ax.axhline(keep * peak, color=LAW_COLOURS["none"], ls=":", lw=1.3,
+                   label=f"paper: peaks with CDITM inside ±{keep:.2g} x those without "
+                         f"(> {100 * reduction:.0f} % reduction)" if k == 0 else None)
+
+
 def _tension_panel(ax: Any, t: np.ndarray, series: dict[str, dict[str, np.ndarray]],
-                   band: tuple[float, float] | None, legend: dict[str, Any]) -> Any:
+                   band: tuple[float, float] | None, legend: dict[str, Any],
+                   colours: dict[str, str] | None = None) -> Any:
     """Tension of tagline II per law (laws that pull), and the paper's band."""
+    colours = colours or law_colours(series)
     for law, s in series.items():
         if np.any(s["T2"] > 0):
-            ax.plot(t, s["T2"], lw=1.1, label=f"{law}: T2 (tagline II)")
+            ax.plot(t, s["T2"], lw=1.1, color=colours[law], label=f"{law}: T2 (tagline II)")
     if band is not None:
-        ax.axhspan(*band, color="tab:orange", alpha=0.1,
-                   label=f"paper's band of II ({band[0]:g}-{band[1]:g} N)")
-    ax.set_ylabel("tension [N]")
+        ax.axhspan(*band, color="0.5", alpha=0.15,
+                   label=f"paper: band of II ({band[0]:g}-{band[1]:g} N)")
+    ax.set_ylabel("tension T2 of tagline II [N]")
     ax.grid(alpha=0.3)
     return ax.legend(**legend)
 
@@ -386,22 +491,44 @@ def _column_once(fig: Any, axes: Sequence[Any], legends: Sequence[Any],
         ax.set_position((left / w, y0 / h, ax_w / w, ax_h / h))
 
 
+#: Display names of the reduction metrics of ``cditm compare``.
+REDUCTION_LABELS = {"peak": "peak ψi", "range": "range of ψi", "rms": "RMS of ψi",
+                    "peak inertial": "peak ψi\n(inertial)",
+                    "range inertial": "range of ψi\n(inertial)",
+                    "rms inertial": "RMS of ψi\n(inertial)"}
+
+
 def plot_reduction(rows: Sequence[dict[str, Any]], path: str | Path, title: str = "") -> Path:
-    """Bars of the reduction ``1 - with/without`` [%] per metric, one group per law."""
+    """Bars of the reduction ``1 - with/without`` [%] per metric, one group per law.
+
+    Each bar is labelled with its value; a negative reduction (the swing grows) is named in a
+    note. Each law keeps its colour (:func:`cditm.plotting.law_colours`).
+    """
     plt = _pyplot()
     metrics = [k for k in rows[0] if k != "law"] if rows else []
-    fig, ax = plt.subplots(figsize=(8, 3.6))
+    fig, ax = plt.subplots(figsize=(9, 4.2))
     width = 0.8 / max(len(rows), 1)
     xs = np.arange(len(metrics))
+    colours = law_colours([row["law"] for row in rows])
+    values = []
     for k, row in enumerate(rows):
-        ax.bar(xs + k * width, [100 * row[m] for m in metrics], width, label=row["law"])
+        ys = [100 * row[m] for m in metrics]
+        values += ys
+        bars = ax.bar(xs + k * width, ys, width, label=row["law"], color=colours[row["law"]])
+        ax.bar_label(bars, labels=[f"{y:+.1f}" if np.isfinite(y) else "n/a" for y in ys],
+                     fontsize=7, padding=2)
     ax.axhline(0, color="k", lw=0.8)
-    ax.set_xticks(xs + width * (len(rows) - 1) / 2, metrics, fontsize=8)
+    ax.set_xticks(xs + width * (len(rows) - 1) / 2,
+                  [REDUCTION_LABELS.get(m, m) for m in metrics], fontsize=8)
     ax.set_ylabel("reduction vs no CDITM [%]")
+    ax.margins(y=0.15)
     ax.grid(alpha=0.3, axis="y")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+    if any(np.isfinite(v) and v < 0 for v in values):
+        ax.text(1.01, 0.0, "below 0: the swing\ngrows with this law", transform=ax.transAxes,
+                fontsize=8, va="bottom", ha="left", color="0.3")
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title("\n".join(textwrap.wrap(title, 100)), fontsize=9)
     fig.tight_layout()
     return _save(fig, path)
 
@@ -418,7 +545,7 @@ def plot_validation(t_meas: np.ndarray, measured: np.ndarray, t_sim: np.ndarray,
         ax.plot(t_sim + lag, simulated, lw=1.0, ls="--", color="tab:red",
                 label=f"simulated, shifted by the lag {lag:.3f} s")
     ax.set_xlabel("time t [s]")
-    ax.set_ylabel("in-plane swing psi_i [deg]")
+    ax.set_ylabel("in-plane swing ψi [deg]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     if title:

@@ -316,27 +316,56 @@ def figure_jobs(studies: list[P.StudyResult], regular: dict[float, P.Comparison]
                 sea: dict[str, Any], out_dir: Path) -> dict[str, tuple[str, str, tuple, dict]]:
     """Every figure of the report: key -> (file name, kind, args, kwargs) for
     :func:`cditm.studies.plotting.render`; one per study and per Section V comparison."""
+    from cditm.plotting import axis_label, scenario
+
     jobs: dict[str, tuple[str, str, tuple, dict]] = {}
     for r in studies:
         s = r.study
         name = f"{s.key}_{s.param}.png"
         jobs[s.key] = (name, "sweep", (
-            r.x, [("damping law", r.metrics)], out_dir / name, f"{s.param} [{_unit(s.param)}]",
-            s.swings, f"{s.figure} (paper): {s.title}; verdict: {r.verdict}"),
-            {"inertial": True})
+            r.x, [("damping law", r.metrics)], out_dir / name, axis_label(s.param),
+            s.swings, f"{s.figure} (paper): {s.title}, {_study_scenario(s)}; "
+                      f"verdict: {r.verdict}"),
+            {"inertial": True, "paper": _paper_marks(s)})
     band = P.SECTION_V["tension"]["band"]
+    labels = {r: scenario(e.describe()) for r, e in P.regular_excitations().items()}
     for roll, comp in regular.items():
         name = f"with_vs_without_roll{roll:g}.png"
         jobs[f"regular_{roll:g}"] = (name, "comparison", (
             comp.t, _with_without(comp), out_dir / name, comp.window,
-            f"With vs without CDITM, roll {roll:g} deg (paper Figs. 19-22)", band), {})
+            f"With vs without CDITM, {labels.get(roll, f'roll {roll:g} deg')} "
+            "(paper Figs. 19-22)", band),
+            {"paper_reduction": P.SECTION_V["reduction"]["threshold"]})
     if sea.get("available"):
         for s, comp in sea["comparisons"].items():
             name = f"with_vs_without_sea{s}.png"
             jobs[f"sea_{s}"] = (name, "comparison", (
                 comp.t, _with_without(comp), out_dir / name, comp.window,
-                f"With vs without CDITM, sea state {s}"), {})
+                f"With vs without CDITM, {sea.get('excitations', {}).get(s, f'sea state {s}')}"
+                " (paper Figs. 23-24)"), {})
     return jobs
+
+
+def _study_scenario(s: P.Study) -> str:
+    """The study's excitation (regular roll/pitch amplitude and period) for its title."""
+    c = s.config()
+    roll = "swept" if s.param == "theta1y_amp" else f"{c.theta1y_amp:g} deg"
+    pitch = "swept" if s.param == "theta1x_amp" else f"{c.theta1x_amp:g} deg"
+    return f"regular roll {roll}, pitch {pitch}, period {c.period:g} s"
+
+
+def _paper_marks(s: P.Study) -> list[tuple[float, str]]:
+    """The values of the swept parameter the paper states (a minimum at, a trend changing
+    at), as ``(x, text)`` marks."""
+    marks: dict[float, str] = {}
+    lo, hi = s.values[0], s.values[-1]
+    for c in s.checks:
+        if c.at is not None:
+            marks[c.at] = f"paper: minimum at {c.at:g} {_unit(s.param)}"
+        for edge in c.within or ():
+            if lo < edge < hi:
+                marks.setdefault(edge, f"paper: trend changes at {edge:g} {_unit(s.param)}")
+    return sorted(marks.items())
 
 
 def _with_without(comp: P.Comparison) -> dict[str, dict[str, Any]]:

@@ -235,7 +235,7 @@ def sweep_files(out_dir: Path, names: Sequence[str], partial: bool = False) -> l
 
 
 def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir: Path,
-                t_end: float, plot: bool = True, partial: bool = False,
+                t_end: float, plot: bool = True, partial: bool = False, scenario: str = "",
                 ) -> tuple[list[str], list[list[Any]], list[str]]:
     """Write ``sweep.csv``, ``sweep.nc`` and one figure per swept parameter into ``out_dir``.
 
@@ -243,7 +243,8 @@ def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir
     instead, and no figures, leaving the files of an earlier complete sweep as they are.
     Returns the table header, its rows and the files written. The files are written into a
     staging folder and moved into ``out_dir`` together once all are written, so an error or
-    Ctrl-C while writing never leaves a new table beside old figures.
+    Ctrl-C while writing never leaves a new table beside old figures. ``scenario`` (the
+    excitation) goes into the figures' titles.
     """
     from cditm import __version__
     from cditm.output import atomic_folder_files, write_netcdf, write_table_csv
@@ -261,12 +262,13 @@ def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir
                             if partial else {})})
         write_netcdf(ds, stage / nc_path.name)
         if plot and not partial:
+            from cditm.plotting import axis_label
             from cditm.studies.plotting import plot_sweep
 
             for name in values:
                 xs, lines = sweep_lines(ds, name)
                 figure = f"sweep_{name}.png"
-                plot_sweep(xs, lines, stage / figure, f"{name} [{_unit(name)}]",
-                           title=f"cditm sweep of {name}")
+                plot_sweep(xs, lines, stage / figure, axis_label(name, _unit(name) or "-"),
+                           title=f"cditm sweep of {name}" + (f": {scenario}" if scenario else ""))
                 files.append(str(out_dir / figure))
     return header, rows, files

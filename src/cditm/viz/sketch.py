@@ -113,7 +113,27 @@ def plot_geometry(config: Config, path: str | Path, title: str | None = None) ->
     ax.plot_trisurf(deck[:4, 0], deck[:4, 1], deck[:4, 2], color="#cdbea0", alpha=0.35,
                     linewidth=0)
     idx = {n: i for i, n in enumerate(scene.names)}
-    labelled: set[str] = set()
+    _draw_segments(ax, scene, pts, geo)
+    for name, length in _length_labels(config, scene):
+        a, b = (pts[idx[n]] for n in name)
+        mid = (a + b) / 2
+        ax.text(*mid, f"{length[0]} = {length[1]:.3g} m", color="#555555", fontsize=7)
+    _draw_points(ax, pts, idx, geo)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    span = np.maximum(hi - lo, 1e-3)
+    ax.set_box_aspect(tuple(span))
+    ax.set_xlabel("crane frame x2 [m]")
+    ax.set_ylabel("crane frame y2 [m]")
+    ax.set_zlabel("crane frame z2 [m]")
+    ax.view_init(elev=22, azim=-58)
+    ax.set_title(_default_title(geo) if title is None else title, fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path, dpi=120)
+
+
+def _draw_segments(ax: Any, scene: Scene, pts: np.ndarray, geo: dict[str, Any]) -> None:
+    """The structure, hoist line and taglines (each tagline labelled with its pre-tension
+    and length)."""
     for seg in scene.segments:
         a, b = pts[seg.a], pts[seg.b]
         ax.plot(*np.stack([a, b]).T, color=COLOURS[seg.kind], lw=WIDTHS[seg.kind],
@@ -123,10 +143,11 @@ def plot_geometry(config: Config, path: str | Path, title: str | None = None) ->
             mid = a + 0.35 * (b - a)  # nearer the anchor: clear of the hoist's label
             ax.text(*mid, f" {t['name']}: {t['F_s']:.3g} N\n {t['length']:.3f} m",
                     color=COLOURS["tagline"], fontsize=8)
-    for name, length in _length_labels(config, scene):
-        a, b = (pts[idx[n]] for n in name)
-        mid = (a + b) / 2
-        ax.text(*mid, f"{length[0]} = {length[1]:.3g} m", color="#555555", fontsize=7)
+
+
+def _draw_points(ax: Any, pts: np.ndarray, idx: dict[str, int], geo: dict[str, Any]) -> None:
+    """The named points, coinciding ones labelled together (``D = E``)."""
+    labelled: set[str] = set()
     for name in geo["points"]:
         p = pts[idx[name]]
         ax.scatter(*p, color="#961e28" if name == "P" else "#222222",
@@ -136,22 +157,13 @@ def plot_geometry(config: Config, path: str | Path, title: str | None = None) ->
         same = [n for n in geo["points"] if np.allclose(pts[idx[n]], p, atol=1e-9)]
         ax.text(*p, "  " + " = ".join(same), fontsize=10, fontweight="bold")
         labelled.update(same)
-    lo, hi = pts.min(axis=0), pts.max(axis=0)
-    span = np.maximum(hi - lo, 1e-3)
-    ax.set_box_aspect(tuple(span))
-    ax.set_xlabel("x2 [m]")
-    ax.set_ylabel("y2 [m]")
-    ax.set_zlabel("z2 [m]")
-    ax.view_init(elev=22, azim=-58)
-    if title is None:
-        tens = ", ".join(f"{t['name']} {t['F_s']:.4g} N" for t in geo["taglines"]) or "none"
-        title = (f"cditm rest pose, mechanism {geo['mechanism']} (crane frame, ship level)\n"
-                 f"pre-tensions: {tens}; hoist {geo['hoist_tension']:.4g} N; rest swing "
-                 f"psi_i, psi_o = {geo['rest_pose_deg'][0]:.3g}, "
-                 f"{geo['rest_pose_deg'][1]:.3g} deg")
-    ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    return save_figure(fig, path, dpi=120)
+
+
+def _default_title(geo: dict[str, Any]) -> str:
+    tens = ", ".join(f"{t['name']} {t['F_s']:.4g} N" for t in geo["taglines"]) or "none"
+    return (f"cditm rest pose, mechanism {geo['mechanism']} (crane frame, ship level)\n"
+            f"pre-tensions: {tens}; hoist {geo['hoist_tension']:.4g} N; rest swing "
+            f"ψi, ψo = {geo['rest_pose_deg'][0]:.3g}, {geo['rest_pose_deg'][1]:.3g} deg")
 
 
 def _length_labels(config: Config, scene: Scene) -> list[tuple[tuple[str, str],
