@@ -366,3 +366,12 @@ def test_fronts_colour_each_law_and_mark_the_papers_claim(figures, tmp_path):
     for law in ("damping", "lqr-crane"):
         assert _colour_of(ax, law) == {to_hex(LAW_COLOURS[law])}
     assert any(str(line.get_label()).startswith("paper") for line in ax.get_lines())
+
+
+def test_operability_title_names_the_criteria_and_the_sea():
+    from cditm.operations.plotting import scenario_title
+
+    title = scenario_title("p90", ["psi_i", "excursion", "hoist_daf"], 10, 600.0,
+                           {"spectrum": "jonswap", "froude_scale": 30.0})
+    assert "in-plane swing ψi" in title and "psi_i" not in title
+    assert "JONSWAP" in title and "Froude scale 1:30" in title and "10 seed(s)" in title

@@ -98,7 +98,7 @@ LAW_COLOURS: dict[str, str] = {
 LAW_ALIASES = {"without CDITM": "none", "with CDITM": "damping", "damping law": "damping",
                "free pendulum": "none"}
 #: Further colours, for series that name no law (or a second series of one law).
-SPARE_COLOURS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02",
+SPARE_COLOURS = ("#1b9e77", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#8c564b",
                  "#a6761d", "#17becf", "#bcbd22", "#9467bd")
 #: The colour of each tagline (tensions, bands, winch duty).
 TAGLINE_COLOURS = ("tab:blue", "tab:red", "tab:purple", "tab:brown")

@@ -381,12 +381,12 @@ def write_outputs(out_dir: Path, spec: Any, criteria: Any, ev: Any, work: Any, *
     _write_netcdf(path, spec, criteria, ev, digest)
     files.append(str(path))
     if plot and ev.cells:
-        from cditm.operations.plotting import plot_operability
+        from cditm.operations.plotting import plot_operability, scenario_title
 
         path = out_dir / "operability.png"
-        plot_operability(ev.cells, path, f"cditm operability: utilisation of the "
-                         f"{criteria.characteristic} ({', '.join(criteria.names())}), "
-                         f"{spec.seeds} seed(s) per cell, {spec.duration:g}-s lifts")
+        plot_operability(ev.cells, path, scenario_title(
+            criteria.characteristic, list(criteria.names()), spec.seeds, spec.duration,
+            dict(spec.sea)))
         files.append(str(path))
     return files
 

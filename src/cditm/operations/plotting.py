@@ -3,12 +3,32 @@
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from cditm.plotting import check_figure_path, save_figure
+
+#: Display names of the operational criteria (figure titles).
+CRITERIA = {"psi_i": "in-plane swing ψi", "psi_o": "out-of-plane swing ψo",
+            "excursion": "payload excursion", "tension_ratio_min": "slack (tension ratio)",
+            "hoist_daf": "hoist DAF"}
+
+
+def scenario_title(characteristic: str, criteria: list[str], seeds: int, duration: float,
+                   sea: dict[str, Any]) -> str:
+    """The operability figure's title: the criteria by name, the seeds and lift duration,
+    and the sea settings common to every cell (spectrum, Froude scale)."""
+    names = ", ".join(CRITERIA.get(c, c.replace("_", " ")) for c in criteria)
+    common = [str(sea.get("spectrum", "jonswap")).upper()]
+    if sea.get("gamma") is not None:
+        common.append(f"gamma {sea['gamma']:g}")
+    if sea.get("froude_scale"):
+        common.append(f"Froude scale 1:{sea['froude_scale']:g}")
+    return (f"cditm operability: utilisation of the {characteristic} ({names})\n"
+            f"{', '.join(common)} sea; {seeds} seed(s) per cell, {duration:g}-s lifts")
 
 
 def plot_operability(cells: list[dict[str, Any]], path: str | Path, title: str) -> Path:
@@ -43,13 +63,21 @@ def plot_operability(cells: list[dict[str, Any]], path: str | Path, title: str) 
         ax.set_xlabel("peak period Tp [s] (full scale)")
     for ax in axes[:, 0]:
         ax.set_ylabel("significant wave height Hs [m] (full scale)")
-    fig.suptitle(title, fontsize=10)
-    fig.subplots_adjust(left=0.08, right=0.86, bottom=0.55 / height, top=1 - 0.55 / height,
+    _finish(fig, title, height, image)
+    return save_figure(fig, path, dpi=130)
+
+
+def _finish(fig: Any, title: str, height: float, image: Any) -> None:
+    """The title wrapped to the figure's width, the margins around it and the colorbar."""
+    width = max(40, int(11 * fig.get_figwidth()))  # characters of a 10-pt line
+    lines = [w for line in title.split("\n") for w in textwrap.wrap(line, width)]
+    fig.suptitle("\n".join(lines), fontsize=10)
+    top = 1 - (0.35 + 0.18 * len(lines)) / height
+    fig.subplots_adjust(left=0.08, right=0.86, bottom=0.55 / height, top=top,
                         wspace=0.12, hspace=0.3)
     if image is not None:
         cax = fig.add_axes((0.89, 0.15, 0.02, 0.68))
         fig.colorbar(image, cax=cax, label="utilisation, characteristic / limit [-]")
-    return save_figure(fig, path, dpi=130)
 
 
 def _panel(ax: Any, cells: list[dict[str, Any]], hs: list[float], tp: list[float]) -> Any:

@@ -444,8 +444,8 @@ def _paper_peaks(ax: Any, t: np.ndarray, series: dict[str, dict[str, np.ndarray]
     keep = 1.0 - reduction
     for k, peak in enumerate((float(np.max(y)), float(np.min(y)))):
         ax.axhline(keep * peak, color=LAW_COLOURS["none"], ls=":", lw=1.3,
-                   label=f"paper: peaks with CDITM inside ±{keep:.2g} x those without "
-                         f"(> {100 * reduction:.0f} % reduction)" if k == 0 else None)
+                   label=f"paper: peaks cut > {100 * reduction:.0f} % "
+                         f"(±{keep:.2g} x without)" if k == 0 else None)
 
 
 def _tension_panel(ax: Any, t: np.ndarray, series: dict[str, dict[str, np.ndarray]],
@@ -457,7 +457,8 @@ def _tension_panel(ax: Any, t: np.ndarray, series: dict[str, dict[str, np.ndarra
         if np.any(s["T2"] > 0):
             ax.plot(t, s["T2"], lw=1.1, color=colours[law], label=f"{law}: T2 (tagline II)")
     if band is not None:
-        ax.axhspan(*band, color="0.5", alpha=0.15,
+        # yellow: clear of the grey evaluation window beneath it
+        ax.axhspan(*band, color="#f2d64b", alpha=0.3, zorder=0.5,
                    label=f"paper: band of II ({band[0]:g}-{band[1]:g} N)")
     ax.set_ylabel("tension T2 of tagline II [N]")
     ax.grid(alpha=0.3)
