@@ -375,3 +375,12 @@ def test_operability_title_names_the_criteria_and_the_sea():
                            {"spectrum": "jonswap", "froude_scale": 30.0})
     assert "in-plane swing ψi" in title and "psi_i" not in title
     assert "JONSWAP" in title and "Froude scale 1:30" in title and "10 seed(s)" in title
+
+
+def test_optimize_title_names_each_scenario():
+    from cditm.design.spec import Scenario
+    from cditm.plotting_design import scenario_text
+
+    assert scenario_text(Scenario("a", roll=8.0, pitch=0.0, period=6.0)) == \
+        "a: regular roll 8 deg, pitch 0 deg, period 6 s"
+    assert scenario_text(Scenario("b", sea_state=6, seed=3)) == "b: sea state 6, seed 3"

@@ -43,6 +43,19 @@ def metric_label(metric: str, unit: str, suffix: str = "") -> str:
     return f"{text}{suffix} [{unit or '-'}]"
 
 
+def scenario_text(sc: Any) -> str:
+    """A design scenario for a title: roll, pitch and period of a regular motion; the sea
+    state (or Hs, Tp) and seed of an irregular one."""
+    if sc.irregular:
+        sea = f"sea state {sc.sea_state}" if sc.sea_state is not None else \
+            f"Hs {sc.hs:g} m, Tp {sc.tp:g} s"
+        return f"{sc.label}: {sea}, seed {sc.seed}"
+    parts = [f"{name} {value:g}{unit}" for name, value, unit in
+             (("roll", sc.roll, " deg"), ("pitch", sc.pitch, " deg"), ("period", sc.period, " s"))
+             if value is not None]
+    return f"{sc.label}: regular " + (", ".join(parts) or "motion of the base configuration")
+
+
 def plot_search(outcome: Any, path: str | Path) -> Path:
     """Every design the search evaluated in the plane of two metrics (worst scenario), the
     feasible ones, their non-dominated front and the best design.
@@ -101,8 +114,8 @@ def plot_search(outcome: Any, path: str | Path) -> Path:
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     spec = outcome.spec
     ax.set_title(f"cditm optimize: {spec.algorithm.method}, law {spec.law}, "
-                 f"{outcome.archive.evaluations} designs; dashed: constraint bounds",
-                 fontsize=9)
+                 f"{outcome.archive.evaluations} designs; dashed: constraint bounds\n"
+                 + "; ".join(scenario_text(sc) for sc in spec.scenarios), fontsize=9)
     fig.tight_layout()
     return save_figure(fig, path, dpi=110, option="--out-dir")
 
