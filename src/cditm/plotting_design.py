@@ -122,7 +122,7 @@ def plot_search(outcome: Any, path: str | Path) -> Path:
 
 def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
                 geometries: list[str], rolls: list[float], laws: list[str], threshold: float,
-                path: str | Path) -> Path:
+                path: str | Path, motion: str = "") -> Path:
     """Peak reduction against maximum tagline tension: one line per law (its non-dominated
     designs), one panel per roll amplitude (rows) and geometry (columns).
 
@@ -136,6 +136,8 @@ def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
         The paper's reduction claim (a dashed line).
     path : str or Path
         Output figure, written atomically.
+    motion : str
+        The rest of the regular motion, after its roll (e.g. ", pitch 0 deg, period 6 s").
     """
     from cditm.plotting import law_colours
 
@@ -156,12 +158,12 @@ def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
                             label=law, color=colours[law])
             ax.axhline(100 * threshold, color="k", ls="--", lw=0.8,
                        label=f"paper: > {100 * threshold:.0f} % reduction")
-            ax.set_title(f"{geo}, roll {roll:g} deg", fontsize=9)
+            ax.set_title(f"{geo}, regular roll {roll:g} deg{motion}", fontsize=9)
             ax.grid(alpha=0.3)
             if g == 0:
                 ax.set_ylabel("peak in-plane swing ψi reduction [%]")
             if r == len(rolls) - 1:
-                ax.set_xlabel("max tagline tension [N]")
+                ax.set_xlabel("largest tagline tension [N]")
     axes[0][-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),
                        borderaxespad=0.0)
     fig.suptitle("What it takes: peak crane-frame swing reduction against the largest tagline "

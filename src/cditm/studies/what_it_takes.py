@@ -192,5 +192,6 @@ def write_figure(study: dict[str, Any], path: Any) -> Any:
     """The fronts, one panel per roll and geometry."""
     from cditm.plotting_design import plot_fronts
 
+    base = Config()
     return plot_fronts(study["fronts"], list(GEOMETRIES), list(ROLLS), list(LAWS), THRESHOLD,
-                       path)
+                       path, f", pitch {base.theta1x_amp:g} deg, period {base.period:g} s")
