@@ -384,3 +384,18 @@ def test_optimize_title_names_each_scenario():
     assert scenario_text(Scenario("a", roll=8.0, pitch=0.0, period=6.0)) == \
         "a: regular roll 8 deg, pitch 0 deg, period 6 s"
     assert scenario_text(Scenario("b", sea_state=6, seed=3)) == "b: sea state 6, seed 3"
+
+
+def test_validation_figure_keeps_its_legend_off_the_data(figures, tmp_path):
+    from cditm.studies.plotting import plot_validation
+
+    t = np.linspace(0, 10, 101)
+    plot_validation(t, np.sin(t), t, np.sin(t + 0.1), tmp_path / "v.png", 0.1,
+                    "cditm validate: rig.csv; law damping, regular roll 8 deg, period 6 s")
+    (fig,) = figures
+    _assert_labelled(fig)
+    (ax,) = fig.axes
+    fig.canvas.draw()
+    legend, frame = ax.get_legend().get_window_extent(), ax.get_window_extent()
+    assert legend.x0 >= frame.x1  # right of the axes, not over the curves
+    assert "roll 8 deg" in ax.get_title()

@@ -391,7 +391,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
         lag = out["signals"]["psi_i"]["lag_s"]
         plot_validation(measured["t"], measured["psi_i"], result.t, result["psi_i"], args.plot,
-                        lag, f"cditm validate: {args.measured}")
+                        lag, f"cditm validate: {args.measured}; law {run.law}, "
+                        f"{result.excitation.get('label', '')}")
     if args.json:
         print_json({"measured": args.measured, "law": run.law, "status": result.summary()[
             "status"], "message": result.message, **out})

@@ -548,9 +548,9 @@ def plot_validation(t_meas: np.ndarray, measured: np.ndarray, t_sim: np.ndarray,
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("in-plane swing ψi [deg]")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     if title:
-        ax.set_title(title, fontsize=10)
+        ax.set_title("\n".join(textwrap.wrap(title, 90)), fontsize=9)
     fig.tight_layout()
     return _save(fig, path)
 
