@@ -19,14 +19,6 @@ from radon.complexity import cc_visit
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "cditm"
 MAX_CC = 15
-#: Functions above :data:`MAX_CC` in code other branches were editing when the rule came in
-#: (figures and sketches): tolerated until they are split there, and only while they are
-#: still above the limit (:func:`test_tolerated_functions_are_still_needed`). Empty it, and
-#: keep it empty, once those branches have landed.
-OWNED_ELSEWHERE = frozenset({
-    "cditm.operations.plotting.plot_operability",
-    "cditm.viz.sketch.plot_geometry",
-})
 
 # Rank of each layer, bottom first: a module may import modules of its own layer or below.
 LAYERS: list[tuple[str, ...]] = [
@@ -158,14 +150,8 @@ def too_complex() -> dict[str, str]:
 
 def test_no_function_is_too_complex():
     found = too_complex()
-    bad = sorted(text for name, text in found.items() if name not in OWNED_ELSEWHERE)
+    bad = sorted(found.values())
     assert not bad, f"functions above cyclomatic complexity {MAX_CC}:\n" + "\n".join(bad)
-
-
-def test_tolerated_functions_are_still_needed():
-    stale = sorted(OWNED_ELSEWHERE - set(too_complex()))
-    assert not stale, ("no longer above the limit (or gone): remove from OWNED_ELSEWHERE: "
-                       + ", ".join(stale))
 
 
 def test_compiled_kernels_are_recognised():

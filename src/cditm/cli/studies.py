@@ -115,6 +115,25 @@ def register(sub: Any) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="overlay of measured and simulated")
 
 
+def _scenario(excitation: Any, config: Any) -> str:
+    """The excitation of a run for a figure's title: Hs, Tp, heading, seed of a sea state;
+    roll, pitch and period of a regular motion."""
+    from cditm.excitation import RegularMotion
+
+    return str((excitation or RegularMotion.from_config(config)).describe().get("label", ""))
+
+
+def _sweep_scenario(config: Any, excitation: Any, swept: list[str]) -> str:
+    """The excitation of a sweep, for its figures' titles (what is swept said so)."""
+    from cditm.excitation import RegularMotion
+
+    if excitation is None and any(n in ("seed", "hs", "tp", "heading") for n in swept):
+        return f"irregular sea, {', '.join(swept)} swept"
+    label = str((excitation or RegularMotion.from_config(config)).describe().get("label", ""))
+    moving = [n for n in swept if n in ("theta1x_amp", "theta1y_amp", "omega")]
+    return label + (f" ({', '.join(moving)} swept)" if moving else "")
+
+
 def _laws_list(text: str) -> list[str]:
     from cditm.config import unknown_name_message
     from cditm.errors import ConfigError
@@ -159,7 +178,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return EXIT_INTERRUPTED
     header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
-                                      plot=not args.no_plot, partial=interrupted)
+                                      plot=not args.no_plot, partial=interrupted,
+                                      scenario=_sweep_scenario(config, excitation, swept))
     if args.json:
         print_json({"header": header, "rows": rows, "files": files,
                     "interrupted": interrupted})
@@ -291,7 +311,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     else:
         comp, rows = compare(config, _laws_list(args.laws or "none,constant,damping"),
                              excitation=excitation, t_end=run.t_end, window_start=window_start)
-    _compare_figures(args, comp, rows)
+    _compare_figures(args, comp, rows, excitation, config)
     stopped = comp.stopped()
     runs = {law: {"status": "stopped" if law in stopped else "finished",
                   "message": comp.messages.get(law, "finished")} for law in comp.metrics}
@@ -306,19 +326,22 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return EXIT_STOPPED if stopped else 0
 
 
-def _compare_figures(args: argparse.Namespace, comp: Any, rows: list[dict[str, Any]]) -> None:
+def _compare_figures(args: argparse.Namespace, comp: Any, rows: list[dict[str, Any]],
+                     excitation: Any, config: Any) -> None:
     """The comparison's figures asked for (``--plot``, ``--plot-reduction``)."""
     if args.plot:
         from cditm.studies.plotting import plot_comparison
 
         plot_comparison(comp.t, comp.series, args.plot, comp.window,
-                        f"cditm compare: {', '.join(comp.metrics)}")
+                        f"cditm compare: {', '.join(comp.metrics)}; "
+                        + _scenario(excitation, config))
     if args.plot_reduction:
         from cditm.studies.plotting import plot_reduction
 
         bars = [{k: math.nan if v is None else v for k, v in row.items()
                  if k not in ("status", "message")} for row in rows]
-        plot_reduction(bars, args.plot_reduction, "reduction = 1 - with/without (law none)")
+        plot_reduction(bars, args.plot_reduction, "reduction = 1 - with/without (law none); "
+                       + _scenario(excitation, config))
 
 
 def _print_comparison(comp: Any, rows: list[dict[str, Any]], stopped: dict[str, str]) -> None:
@@ -386,7 +409,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
         lag = out["signals"]["psi_i"]["lag_s"]
         plot_validation(measured["t"], measured["psi_i"], result.t, result["psi_i"], args.plot,
-                        lag, f"cditm validate: {args.measured}")
+                        lag, f"cditm validate: {args.measured}; law {run.law}, "
+                        f"{result.excitation.get('label', '')}")
     if args.json:
         print_json({"measured": args.measured, "law": run.law, "status": result.summary()[
             "status"], "message": result.message, **out})
