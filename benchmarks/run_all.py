@@ -21,7 +21,10 @@ SCRIPTS = {
     "winch": ["bench_winch.py"],
     "irregular": ["bench_irregular.py"],
     "linear": ["bench_linear.py"],
+    "optimize": ["bench_optimize.py"],
     "memory": ["bench_memory.py", "--quick"],  # the 1e6-s streamed run: bench_memory.py alone
+    "paper": ["bench_paper.py"],
+    "operability": ["bench_operability.py", "--quick"],  # the 1200-case grid: run it alone
 }
 
 

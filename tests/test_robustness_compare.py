@@ -6,7 +6,7 @@ import json
 import re
 
 from cditm.cli import main
-from cditm.studies.compare import LawComparison, reductions
+from cditm.studies.compare import Comparison, reductions
 
 # 20 deg pitch and 10 deg roll at a 1.2 s period: the constant-tension run passes the 85 deg
 # in-plane limit at t = 2.55 s; the baseline (none) and damping reach 3 s.
@@ -63,9 +63,9 @@ def test_a_stopped_baseline_voids_every_reduction():
     metrics = {"psi_i_max": 5.0, "psi_i_min": -5.0, "psi_i_range": 10.0, "psi_i_rms": 3.0,
                "psi_i_inertial_max": 5.0, "psi_i_inertial_min": -5.0,
                "psi_i_inertial_range": 10.0, "psi_i_inertial_rms": 3.0}
-    comp = LawComparison("x", {"none": {**metrics, "status": 2.0},
-                               "damping": {**metrics, "status": 0.0}},
-                         messages={"none": "stopped at t=2 s: ...", "damping": "finished"})
+    comp = Comparison("x", {"none": {**metrics, "status": 2.0},
+                            "damping": {**metrics, "status": 0.0}},
+                      messages={"none": "stopped at t=2 s: ...", "damping": "finished"})
     (row,) = reductions(comp)
     assert row["status"] == "stopped" and row["message"].startswith("baseline none stopped")
     assert row["peak"] is None and row["rms inertial"] is None

@@ -17,6 +17,12 @@ Laws
 ``winch-deadband`` (alias ``winch``), ``winch-tracking``
     Winch-driven elastic taglines (eqs. 22-23) under the rig's dead-band control or tracking
     the eq. 24 damping command (:mod:`.winch`).
+``velocity-crane``, ``velocity-inertial`` (and ``-winch``)
+    Active velocity feedback on the swing rate a jib encoder or a hook IMU measures, within
+    the band; with the ideal actuator or a winch tracking the command (:mod:`.velocity`).
+``lqr-crane``, ``lqr-inertial`` (and ``-winch``)
+    LQR state feedback designed on the linear model (:func:`cditm.linearize`), within the
+    band (:mod:`.lqr`).
 """
 
 from __future__ import annotations
@@ -29,7 +35,14 @@ from cditm.errors import ConfigError
 from cditm.laws.base import TensionLaw
 from cditm.laws.constant import ConstantTension
 from cditm.laws.damping import DampingTension
+from cditm.laws.lqr import LqrCrane, LqrCraneWinch, LqrInertial, LqrInertialWinch
 from cditm.laws.none import NoTaglines
+from cditm.laws.velocity import (
+    VelocityCrane,
+    VelocityCraneWinch,
+    VelocityInertial,
+    VelocityInertialWinch,
+)
 from cditm.laws.winch import WinchDeadband, WinchTracking
 
 _REGISTRY: dict[str, Callable[[Config], TensionLaw]] = {
@@ -39,6 +52,14 @@ _REGISTRY: dict[str, Callable[[Config], TensionLaw]] = {
     "winch": WinchDeadband,
     "winch-deadband": WinchDeadband,
     "winch-tracking": WinchTracking,
+    "velocity-crane": VelocityCrane,
+    "velocity-inertial": VelocityInertial,
+    "velocity-crane-winch": VelocityCraneWinch,
+    "velocity-inertial-winch": VelocityInertialWinch,
+    "lqr-crane": LqrCrane,
+    "lqr-inertial": LqrInertial,
+    "lqr-crane-winch": LqrCraneWinch,
+    "lqr-inertial-winch": LqrInertialWinch,
 }
 
 __all__ = ["TensionLaw", "law_names", "make_law", "register_law"]
