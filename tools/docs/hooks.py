@@ -122,11 +122,11 @@ def on_files(files, config):
         stem = path.stem
         uri = f"tutorials/{stem}.md"
         try:
-            nb, seconds = notebooks.execute(path)
+            nb, seconds, wall = notebooks.execute(path)
         except Exception as exc:
             raise PluginError(f"tutorial {path.name} failed: {exc}") from exc
         if seconds > notebooks.TIME_LIMIT_S:
-            raise PluginError(f"tutorial {path.name} took {seconds:.0f} s, over "
+            raise PluginError(f"tutorial {path.name} took {seconds:.0f} s of CPU, over "
                               f"{notebooks.TIME_LIMIT_S:.0f} s")
         import nbformat
 
@@ -137,12 +137,13 @@ def on_files(files, config):
 
         body = notebooks.to_markdown(nb, stem, save)
         body += (f"\n---\n\nThis page is the tutorial [`{path.name}`]({path.name}) (jupytext "
-                 f"percent format), executed when the site was built ({seconds:.1f} s); "
+                 f"percent format), executed when the site was built ({seconds:.1f} s of CPU, "
+                 f"{wall:.1f} s wall); "
                  f"[the executed notebook]({stem}.ipynb).\n")
         _add(files, config, uri, body)
         _add(files, config, f"tutorials/{stem}.ipynb", nbformat.writes(nb))
         _TIMES[f"tutorials/{path.name}"] = seconds
-        log.info(f"tutorial {path.name}: {seconds:.1f} s")
+        log.info(f"tutorial {path.name}: {seconds:.1f} s CPU, {wall:.1f} s wall")
     for file in list(files.documentation_pages()):
         text = file.content_string
         try:

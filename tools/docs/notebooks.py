@@ -1,7 +1,9 @@
 """The tutorials: notebooks kept as text (jupytext percent format), executed and rendered.
 
 ``execute(path)`` runs one tutorial as a real notebook (jupytext reads it, nbclient runs it in
-a fresh ``python3`` kernel started with this interpreter) and returns the executed notebook;
+a fresh ``python3`` kernel started with this interpreter) and returns the executed notebook
+with the CPU seconds its kernel used (user + system, imports and numba compilation included:
+what the tutorial costs, whatever else the machine runs; the wall time is reported beside it);
 ``to_markdown`` renders it as a documentation page (code, printed output, figures), and the
 executed ``.ipynb`` is offered for download beside it. The tests run ``execute`` too
 (``tests/test_docs.py``), each tutorial within :data:`TIME_LIMIT_S`.
@@ -18,6 +20,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 TUTORIALS = ROOT / "docs" / "tutorials"
 TIME_LIMIT_S = 60.0
+#: a cell may wait this long (wall clock) on a loaded machine; the limit is on CPU time
+CELL_TIMEOUT_S = 600
+_CPU_CELL = ("import resource as _r\n"
+             "print(sum(getattr(_r.getrusage(w), f) for w in (_r.RUSAGE_SELF, _r.RUSAGE_CHILDREN)"
+             "\n          for f in ('ru_utime', 'ru_stime')))")
 
 
 def tutorial_paths() -> list[Path]:
@@ -26,29 +33,32 @@ def tutorial_paths() -> list[Path]:
 
 
 def execute(path: Path):
-    """Run the tutorial at ``path`` in a new kernel; return ``(notebook, seconds)``."""
+    """Run the tutorial at ``path`` in a new kernel; return ``(notebook, cpu_s, wall_s)``."""
     import jupytext
+    import nbformat
     from nbclient import NotebookClient
 
     nb = jupytext.read(path)
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
                                  "language": "python"}
+    nb.cells.append(nbformat.v4.new_code_cell(_CPU_CELL))
     with tempfile.TemporaryDirectory(prefix="cditm-tutorial-") as tmp:
         (Path(tmp) / "examples").symlink_to(ROOT / "examples")
         env_before = os.environ.get("MPLBACKEND")
         os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
         try:
-            client = NotebookClient(nb, timeout=int(TIME_LIMIT_S), kernel_name="python3",
+            client = NotebookClient(nb, timeout=CELL_TIMEOUT_S, kernel_name="python3",
                                     resources={"metadata": {"path": tmp}})
             started = time.perf_counter()
             client.execute()
-            seconds = time.perf_counter() - started
+            wall = time.perf_counter() - started
         finally:
             if env_before is None:
                 os.environ.pop("MPLBACKEND", None)
             else:
                 os.environ["MPLBACKEND"] = env_before
-    return nb, seconds
+    cpu = float(nb.cells.pop().outputs[0]["text"])
+    return nb, cpu, wall
 
 
 def title(nb) -> str:
