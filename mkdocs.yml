@@ -65,6 +65,7 @@ nav:
       - Mechanisms: concepts/mechanisms.md
       - Sea states and ship motion: concepts/sea-states.md
       - "The verdicts of cditm paper": concepts/verdict.md
+      - How it is built: concepts/architecture.md
   - How-to guides:
       - Simulate one run: howto/simulate.md
       - Sweep parameters: howto/sweep.md
@@ -74,6 +75,8 @@ nav:
       - Sea states and recorded motion: howto/sea.md
       - Winch-driven taglines: howto/winch.md
       - "Linear analysis: modes and RAOs": howto/linear.md
+      - "Design: optimise, active laws, calibrate": howto/design.md
+      - Operability and weather windows: howto/operability.md
       - Animation, geometry, explorer: howto/pictures.md
       - Many runs in Python (batches): howto/batch.md
       - Extend cditm: extending.md
