@@ -1,11 +1,13 @@
 """The benchmark table of the performance page: measure (``main``) and render (``render``).
 
-``python tools/docs/benchmarks.py`` runs ``python benchmarks/run_all.py --quick --json`` (every
-benchmark but the engine comparison, which needs the ``bench`` extra: MuJoCo) and writes
-``docs/data/benchmarks.json``: the results as run_all prints them, with the command, the commit
-and the machine they come from. The docs build renders that file (it does not rerun the
-benchmarks: they take minutes, and timings on a shared machine are only comparable within one
-run); ``tests/test_docs.py`` checks that its keys are run_all's.
+``python tools/docs/benchmarks.py`` runs every benchmark of ``benchmarks/run_all.py --quick
+--json`` (all but the engine comparison, which needs the ``bench`` extra: MuJoCo), each script
+with run_all's own arguments (:data:`run_all.SCRIPTS`) in its own process as run_all does, and
+writes ``docs/data/benchmarks.json``: the results as run_all prints them, with the command, the
+commit and the machine they come from. A benchmark that fails is recorded as failed, with the
+end of its error output, instead of losing the others' results. The docs build renders that
+file (it does not rerun the benchmarks: they take many minutes, and timings on a shared machine
+are only comparable within one run); ``tests/test_docs.py`` checks that its keys are run_all's.
 """
 
 from __future__ import annotations
@@ -37,8 +39,22 @@ def main() -> int:
     dirty = bool(_git("status", "--porcelain", "--untracked-files=no", "--", "src",
                       "benchmarks"))
     started = datetime.datetime.now(datetime.UTC)
-    out = subprocess.run([sys.executable, *COMMAND], cwd=ROOT, check=True, capture_output=True,
-                         text=True)
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    import run_all
+
+    results: dict[str, Any] = {}
+    failed: dict[str, str] = {}
+    for name, cmd in run_all.SCRIPTS.items():
+        if name == "engines":  # --quick
+            continue
+        argv = [sys.executable, str(ROOT / "benchmarks" / cmd[0]), *cmd[1:], "--json"]
+        print(f"== {name}: {' '.join(cmd)}", flush=True)
+        out = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True)
+        if out.returncode == 0:
+            results[name] = json.loads(out.stdout)
+        else:
+            failed[name] = f"exit {out.returncode}: " + out.stderr.strip()[-600:]
+            print(f"   failed: {failed[name]}", flush=True)
     doc = {
         "command": "python " + " ".join(COMMAND),
         "commit": _git("rev-parse", "HEAD"),
@@ -46,7 +62,8 @@ def main() -> int:
         "date": started.strftime("%Y-%m-%d %H:%M UTC"),
         "machine": {"python": platform.python_version(), "platform": platform.platform(),
                     "cpus": os.cpu_count(), "load_average_1min": os.getloadavg()[0]},
-        "results": json.loads(out.stdout),
+        "results": results,
+        "failed": failed,
     }
     args.out.write_text(json.dumps(doc, indent=1) + "\n")
     print(f"wrote {args.out}")
@@ -91,6 +108,9 @@ def _table(value: Any) -> list[str]:
 def render(doc: dict[str, Any]) -> str:
     """Markdown: one section per benchmark; its scalars in one table, each group in its own."""
     out = []
+    for name, why in doc.get("failed", {}).items():
+        out.append(f"### `{name}`\n\n**This benchmark failed** in the measured run:\n\n"
+                   f"```text\n{why}\n```\n")
     for name, value in doc["results"].items():
         out.append(f"### `{name}`\n")
         if not isinstance(value, dict):
