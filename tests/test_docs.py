@@ -124,9 +124,16 @@ def test_tutorial_executes_within_its_limit(path):
 
 
 def test_performance_table_is_run_alls():
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    import benchmarks as docs_benchmarks
-    import run_all
+    import importlib.util
+
+    def load(name, path):
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+
+    docs_benchmarks = load("cditm_docs_benchmarks", TOOLS / "benchmarks.py")
+    run_all = load("cditm_run_all", ROOT / "benchmarks" / "run_all.py")
 
     doc = json.loads(docs_benchmarks.DATA.read_text())
     measured = set(doc["results"]) | set(doc.get("failed", {}))
