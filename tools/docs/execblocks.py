@@ -228,9 +228,11 @@ def run_page(text: str, page_uri: str, log: Callable[[str], None] = lambda s: No
 def _run_python(code: str, cwd: Path, namespace: dict, save: Callable[[str, bytes], str],
                 where: str) -> tuple[str, list[str]]:
     os.environ.setdefault("MPLBACKEND", "Agg")
-    # the page's helpers (paper_report, benchmarks, validation) sit beside this module
-    if str(Path(__file__).resolve().parent) not in sys.path:
-        sys.path.insert(0, str(Path(__file__).resolve().parent))
+    # the page's helpers (paper_report, benchmarks, validation) sit beside this module; the
+    # validation page's independent reference model is the tests' (tests/reference_cartesian)
+    for folder in (Path(__file__).resolve().parent, ROOT / "tests"):
+        if str(folder) not in sys.path:
+            sys.path.insert(0, str(folder))
     out = io.StringIO()
     here = os.getcwd()
     try:

@@ -157,7 +157,14 @@ def on_files(files, config):
             _TIMES[file.src_uri] = run.seconds
             log.info(f"{file.src_uri}: {run.blocks} example(s), {run.seconds:.1f} s")
     _TIMES["total"] = time.perf_counter() - started
-    log.info(f"examples, tutorials and generated pages: {_TIMES['total']:.1f} s")
+    import resource
+
+    _TIMES["cpu_total"] = sum(getattr(resource.getrusage(who), f)
+                              for who in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
+                              for f in ("ru_utime", "ru_stime"))
+    log.info(f"examples, tutorials and generated pages: {_TIMES['total']:.1f} s wall, "
+             f"the build's CPU so far {_TIMES['cpu_total']:.1f} s (tutorial kernels not "
+             "included)")
     if os.environ.get("CDITM_DOCS_TIMES"):
         Path(os.environ["CDITM_DOCS_TIMES"]).write_text(json.dumps(_TIMES, indent=1))
     return files
