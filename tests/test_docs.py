@@ -210,3 +210,10 @@ def test_numbers_in_prose_come_from_the_code():
 
     assert f"The pendulum is {Config().L_PD:g} m long." in run.markdown
     assert "{{=" not in run.markdown
+
+
+def test_getting_started_gives_the_readmes_commands():
+    def bash_blocks(path):
+        return [b.strip() for b in re.findall(r"```bash\n(.*?)```", path.read_text(), re.S)]
+
+    assert bash_blocks(DOCS / "getting-started.md") == bash_blocks(ROOT / "README.md")
