@@ -56,7 +56,8 @@ def main() -> int:
             failed[name] = f"exit {out.returncode}: " + out.stderr.strip()[-600:]
             print(f"   failed: {failed[name]}", flush=True)
     doc = {
-        "command": "python " + " ".join(COMMAND),
+        "command": "python tools/docs/benchmarks.py: each script of python "
+                   + " ".join(COMMAND) + ", one process each, with its arguments",
         "commit": _git("rev-parse", "HEAD"),
         "code_modified": dirty,
         "date": started.strftime("%Y-%m-%d %H:%M UTC"),
