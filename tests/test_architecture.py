@@ -89,6 +89,17 @@ def imports_of(module: str) -> set[str]:
     return found - {module}
 
 
+def test_only_the_plotting_module_imports_matplotlib():
+    importers = set()
+    for module, path in MODULES.items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                     [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            if any(n.split(".")[0] == "matplotlib" for n in names):
+                importers.add(module)
+    assert importers == {"cditm.plotting"}
+
+
 def test_every_module_has_a_layer():
     for module in MODULES:
         rank(module)

@@ -7,6 +7,7 @@ and colours each law the same in every panel (:data:`LAW_COLOURS`, :func:`law_co
 
 from __future__ import annotations
 
+import functools
 import re
 from pathlib import Path
 from typing import Any
@@ -45,6 +46,25 @@ def _pyplot() -> Any:
     import matplotlib.pyplot as plt
 
     return plt
+
+
+@functools.cache
+def _mpl() -> Any:
+    """The parts of matplotlib the other plotting modules use beside pyplot: they import
+    matplotlib only through this module."""
+    from types import SimpleNamespace
+
+    plt = _pyplot()
+    import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
+    from matplotlib.font_manager import FontProperties
+
+    return SimpleNamespace(plt=plt, rcParams=matplotlib.rcParams,
+                           FigureCanvasAgg=FigureCanvasAgg, ScalarMappable=ScalarMappable,
+                           BoundaryNorm=BoundaryNorm, ListedColormap=ListedColormap,
+                           to_rgb=to_rgb, FontProperties=FontProperties)
 
 
 # ---------------------------------------------------------------------------------------

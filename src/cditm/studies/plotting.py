@@ -23,6 +23,7 @@ import numpy as np
 from cditm.plotting import (
     LAW_COLOURS,
     ZERO_ATOL_DEG,
+    _mpl,
     _pyplot,
     coinciding,
     is_zero,
@@ -93,8 +94,7 @@ def _figure(key: Any, reusable: bool, make: Any) -> tuple[Any, np.ndarray]:
     if _REUSE is None or not reusable:
         return make()
     if key in _REUSE:
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-
+        FigureCanvasAgg = _mpl().FigureCanvasAgg
         fig, axes = _REUSE[key]
         FigureCanvasAgg(fig)  # saving closed it (pyplot detached its canvas)
         _clear(fig, axes)
@@ -132,8 +132,7 @@ def _text_width_in(fig: Any, texts: Sequence[str], size: float) -> float:
 
     Widths are kept: tick labels repeat from figure to figure.
     """
-    from matplotlib.font_manager import FontProperties
-
+    FontProperties = _mpl().FontProperties
     prop = FontProperties(size=size)
     widths = []
     for text in texts:
@@ -148,14 +147,12 @@ def _text_width_in(fig: Any, texts: Sequence[str], size: float) -> float:
 
 def _ytick_width_in(ax: Any) -> float:
     """Width of the widest y tick label ``ax`` draws at its present size [in]."""
-    import matplotlib as mpl
-    from matplotlib.font_manager import FontProperties
-
+    FontProperties = _mpl().FontProperties
     lo, hi = sorted(ax.get_ylim())
     tol = 1e-9 * (hi - lo)
     locs = [v for v in ax.yaxis.get_majorticklocs() if lo - tol <= v <= hi + tol]
     labels = ax.yaxis.get_major_formatter().format_ticks(locs)
-    size = FontProperties(size=mpl.rcParams["ytick.labelsize"]).get_size_in_points()
+    size = FontProperties(size=_mpl().rcParams["ytick.labelsize"]).get_size_in_points()
     return _text_width_in(ax.figure, labels, size)
 
 
@@ -260,8 +257,7 @@ def _sweep_colours(plt: Any, labels: list[str], bar: bool) -> list[Any]:
     if bar:
         cmap = plt.get_cmap("viridis")
         return [cmap(k / max(n - 1, 1)) for k in range(n)]
-    from matplotlib.colors import to_rgb
-
+    to_rgb = _mpl().to_rgb
     base = law_colours(labels)
     per_law: dict[str | None, list[int]] = {}
     for k, label in enumerate(labels):
@@ -323,9 +319,9 @@ def _sweep_legend(fig: Any, axes: np.ndarray) -> float:
 def _sweep_colorbar(fig: Any, lines: Sequence[tuple[str, Any]], colours: list[Any],
                     inertial: bool) -> tuple[Any, float]:
     """The colorbar naming some of many lines, right of the axes; the room it needs [in]."""
-    from matplotlib.cm import ScalarMappable
-    from matplotlib.colors import BoundaryNorm, ListedColormap
-
+    M = _mpl()
+    ScalarMappable, BoundaryNorm, ListedColormap = (M.ScalarMappable, M.BoundaryNorm,
+                                                    M.ListedColormap)
     n = len(lines)
     norm = BoundaryNorm(np.arange(n + 1) - 0.5, n)
     sm = ScalarMappable(norm=norm, cmap=ListedColormap(colours))
