@@ -330,22 +330,9 @@ class LqrCraneWinch(CommandWinch):
     def _ideal(self) -> LqrCrane:
         return (LqrCrane if self.frame == "crane" else LqrInertial)(self.config)
 
-    def law_states(self, n_lines: int) -> int:
-        return N_S
-
-    def law_state_names(self, names: tuple[str, ...]) -> list[tuple[str, str]]:
-        return self._ideal().state_names(names)
-
-    def law_block(self, statics: Statics | None) -> np.ndarray:
-        n = statics.n_lines if statics is not None else 0
-        return self._ideal().block(statics, N_SWING_STATES + 2 * n)
-
     def law_rates(self) -> list[float]:
         d = lqr_design(self.config)
         return [self.config.sensor_bw, float(np.max(np.abs(d.poles)))]
-
-    def describe(self) -> dict[str, object]:
-        return {**super().describe(), **self._ideal().describe(), "law": self.name}
 
 
 @dataclass(frozen=True)

@@ -288,22 +288,9 @@ class VelocityCraneWinch(CommandWinch):
     def _ideal(self) -> VelocityCrane:
         return (VelocityCrane if self.frame == "crane" else VelocityInertial)(self.config)
 
-    def law_states(self, n_lines: int) -> int:
-        return self._ideal().n_states(n_lines)
-
-    def law_state_names(self, names: tuple[str, ...]) -> list[tuple[str, str]]:
-        return self._ideal().state_names(names)
-
-    def law_block(self, statics: Statics | None) -> np.ndarray:
-        n = statics.n_lines if statics is not None else 0
-        return self._ideal().block(statics, N_SWING_STATES + 2 * n)
-
     def law_rates(self) -> list[float]:
         c = self.config
         return [c.sensor_bw, c.vf_gain / c.m_P]
-
-    def describe(self) -> dict[str, object]:
-        return {**super().describe(), **self._ideal().describe(), "law": self.name}
 
 
 @dataclass(frozen=True)

@@ -70,20 +70,26 @@ def track_command(command, y, lines, lp, obs, dy, n_lines):  # pragma: no cover 
 class CommandWinch(WinchTracking):
     """Base of the ``*-winch`` laws: the winch of ``winch-tracking`` following a law's command.
 
-    Subclasses set ``kernel``/``rhs`` (their compiled loops), ``law_states`` (how many states
-    the law adds after the winch's), ``law_block`` (the law's parameter block) and the names.
+    Subclasses set ``kernel``/``rhs`` (their compiled loops) and :meth:`_ideal`, the ideal
+    law whose command the winch follows: its states come after the winch's, its parameter
+    block after the winch's parameters.
     """
 
     control = "command"
 
+    def _ideal(self) -> Any:
+        """The ideal-actuator law of the same frame and parameters."""
+        raise NotImplementedError
+
     def law_states(self, n_lines: int) -> int:
-        return 0
+        return self._ideal().n_states(n_lines)
 
     def law_block(self, statics: Statics | None) -> np.ndarray:
-        return np.zeros(0)
+        n = statics.n_lines if statics is not None else 0
+        return self._ideal().block(statics, N_SWING_STATES + 2 * n)
 
     def law_state_names(self, names: tuple[str, ...]) -> list[tuple[str, str]]:
-        return []
+        return self._ideal().state_names(names)
 
     def n_states(self, n_lines: int) -> int:
         return 2 * n_lines + self.law_states(n_lines)
@@ -113,4 +119,4 @@ class CommandWinch(WinchTracking):
     def describe(self) -> dict[str, Any]:
         out = super().describe()
         out["control"] = "tracks the law's tension command"
-        return out
+        return {**out, **self._ideal().describe(), "law": self.name}
