@@ -94,7 +94,7 @@ class _InterruptingBar:
 @pytest.mark.parametrize("workers", [1, 2])
 def test_an_interrupted_batch_returns_what_finished(many, monkeypatch, workers):
     cases, serial = many
-    monkeypatch.setattr(batch, "_progress", lambda total, enabled: _InterruptingBar(5))
+    monkeypatch.setattr(batch, "progress_bar", lambda total, enabled: _InterruptingBar(5))
     ds = simulate_many(cases, t_end=T_END, workers=workers, keep_series=False)
     assert ds.attrs["interrupted"] == 1
     status = ds["status"].values

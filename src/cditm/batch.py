@@ -455,14 +455,20 @@ def _tasks(plan: _Plan, items: list[Case], keep: Sequence[bool],
 # running
 
 
-def _progress(total: int, enabled: bool | None) -> Any:
+def progress_bar(total: int, enabled: bool | None, unit: str = "case",
+                 desc: str | None = None, initial: int = 0) -> Any:
+    """A tqdm bar on stderr when ``enabled`` (``None``: when stderr is a terminal), else None.
+
+    The one progress bar of the batches, the optimiser and the operability runs.
+    """
     if enabled is None:
         enabled = sys.stderr.isatty()
     if not enabled:
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, unit="case", file=sys.stderr, dynamic_ncols=True)
+    return tqdm(total=total, initial=initial, unit=unit, file=sys.stderr, dynamic_ncols=True,
+                desc=desc)
 
 
 def _distributed() -> Any:
@@ -669,7 +675,7 @@ def run_batch(
     started = time.perf_counter()
     result = BatchResult(items, options)
     plan = _plan(items, options)
-    bar = _progress(len(items), progress)
+    bar = progress_bar(len(items), progress)
 
     def deliver(out: _Outcome) -> None:
         members = plan.members(out.index)

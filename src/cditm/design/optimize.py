@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from cditm.batch import progress_bar
 from cditm.design.evaluate import Batch, Evaluator
 from cditm.design.spec import OptimizeSpec
 from cditm.errors import ConfigError
@@ -149,17 +149,6 @@ def best_index(archive: Archive, evaluator: Evaluator) -> tuple[int, int] | None
         if e[i] < best:
             best, where = float(e[i]), (g, i)
     return where
-
-
-def _progress(total: int, enabled: bool | None) -> Any:
-    if enabled is None:
-        enabled = sys.stderr.isatty()
-    if not enabled:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, unit="gen", file=sys.stderr, dynamic_ncols=True,
-                desc="cditm optimize")
 
 
 def run_differential_evolution(spec: OptimizeSpec, replay: Replay) -> Any:
@@ -284,7 +273,7 @@ def optimize(spec: OptimizeSpec, out_dir: str | Path | None = None, *, resume: b
     archive = Archive(spec.fingerprint())
     if resume and state_path is not None and state_path.exists():
         archive = Archive.load(state_path, archive.fingerprint)
-    bar = _progress(generations_total(spec), progress)
+    bar = progress_bar(generations_total(spec), progress, unit="gen", desc="cditm optimize")
     replay = Replay(evaluator, archive, state_path, bar)
     try:
         if spec.algorithm.method == "differential_evolution":

@@ -23,7 +23,6 @@ the winch speed).
 from __future__ import annotations
 
 import math
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -190,7 +189,7 @@ def run_cases(spec: OperabilitySpec, store: ResultStore, *, backend: str = "thre
     """
     import os
 
-    from cditm.batch import simulate_many
+    from cditm.batch import progress_bar, simulate_many
     from cditm.sea.settings import read_vessel
 
     workers = workers or os.cpu_count() or 1
@@ -200,7 +199,7 @@ def run_cases(spec: OperabilitySpec, store: ResultStore, *, backend: str = "thre
     reused = len(cases) - len(todo)
     size = chunk or default_chunk(backend, workers)
     vessel = read_vessel(spec.sea.get("rao"))
-    bar = _progress_bar(progress, len(cases), reused)
+    bar = progress_bar(len(cases), progress, desc="operability", initial=reused)
     computed = 0
     try:
         for start in range(0, len(todo), size):
@@ -224,16 +223,6 @@ def run_cases(spec: OperabilitySpec, store: ResultStore, *, backend: str = "thre
         if bar is not None:
             bar.close()
     return reused, computed
-
-
-def _progress_bar(progress: bool | None, total: int, initial: int) -> Any:
-    """A tqdm bar on stderr when asked for (default: when stderr is a terminal), else None."""
-    if not (progress or (progress is None and sys.stderr.isatty())):
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=total, initial=initial, unit="case", file=sys.stderr,
-                dynamic_ncols=True, desc="operability")
 
 
 def _batch_records(spec: OperabilitySpec, batch: list[OpsCase], ds: Any) -> list[CaseRecord]:
