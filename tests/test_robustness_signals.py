@@ -59,7 +59,9 @@ def old_sweep(tmp_path_factory):
     return {p.name: p.read_bytes() for p in out.iterdir()}
 
 
-LONG_SWEEP = ["sweep", "F1s=20:60:0.5", "--t-end", "60", "--workers", "2", "--out-dir", "sweep"]
+# long enough to be running when the signal comes on a fast idle machine (81 cases of 60 s
+# finished in under 2.5 s there); an interrupted sweep only waits for the cases in flight
+LONG_SWEEP = ["sweep", "F1s=20:60:0.1", "--t-end", "600", "--workers", "2", "--out-dir", "sweep"]
 
 
 # (SIGTERM is tested in-process in test_robustness_output: the same clean-up path)
