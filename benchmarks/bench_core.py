@@ -4,8 +4,11 @@ Prints a table (or JSON with --json):
 
 - warm wall time of ``cditm.simulate`` and of the allocation-free floor (``floor_rk4.py``: the
   same model and outputs in one hand-fused compiled function), measured interleaved in the
-  same process, best of the repeats, and their ratio (the target is <= 1.3);
-- where the simulate time goes: base-motion rows, the compiled RK4 loop, the rest (Python);
+  same process, best and median of the repeats, and their ratio (the target is <= 1.3): of the
+  bests, and the median of the per-round ratios (each round times both back to back);
+- where the simulate time goes: the compiled RK4 loop (which computes the regular ship motion
+  and base kinematics itself) and the rest (Python); for comparison, the path any other ship
+  motion takes: base-motion rows precomputed per chunk, then the loop on them;
 - the cost against the number of taglines (custom mechanisms of 1 to 8 taglines): it must grow
   at most linearly;
 - ``cditm simulate`` in a fresh process (import, cached kernels, run), three times.
@@ -65,6 +68,7 @@ def main() -> int:
     from cditm.laws import make_law
     from cditm.simulate import build_problem
     from cditm.solvers import rk4
+    from cditm.solvers.problem import NO_MOTION
 
     config = cditm.Config()
     floor_args, floor_out = floor_case(config)
@@ -74,8 +78,13 @@ def main() -> int:
     buffer = problem.base_rows(0, 0.005, 2 * chunk + 1)
     out = np.empty((problem.n_rows, 3001))
     dy = np.empty(problem.y0.size)
+    rows3 = np.empty_like(buffer)
 
-    def base_rows() -> None:
+    def fused() -> None:  # the compiled loop computing the base motion itself, one call
+        problem.law.kernel(problem.y0.copy(), rows3, 0.01, 0, 3000, 1, True, 0, problem.model,
+                           problem.lines, problem.lp, out, dy, problem.motion)
+
+    def base_rows() -> None:  # the rows of the same run precomputed per chunk
         for k in range(0, 3000, chunk):
             problem.base_rows(2 * k, 0.005, 2 * min(chunk, 3000 - k) + 1, buffer)
 
@@ -84,11 +93,12 @@ def main() -> int:
         for k in range(0, 3000, chunk):
             m = min(chunk, 3000 - k)
             problem.law.kernel(y, buffer, 0.01, k, m, 1, k + m == 3000, 0, problem.model,
-                               problem.lines, problem.lp, out, dy)
+                               problem.lines, problem.lp, out, dy, NO_MOTION)
 
     times = interleaved({
         "simulate": lambda: cditm.simulate(config),
         "floor": lambda: floor_run(*floor_args, floor_out),
+        "fused": fused,
         "base": base_rows,
         "loop": loop,
     }, args.repeat)
@@ -100,10 +110,11 @@ def main() -> int:
     rows = {
         "simulate (default 30 s)": (best["simulate"], median["simulate"]),
         "floor (allocation-free RK4)": (best["floor"], median["floor"]),
-        "  base-motion rows": (best["base"], median["base"]),
-        "  compiled RK4 loop": (best["loop"], median["loop"]),
-        "  the rest (Python)": (best["simulate"] - best["base"] - best["loop"],
-                                median["simulate"] - median["base"] - median["loop"]),
+        "  compiled loop, base motion inside": (best["fused"], median["fused"]),
+        "  the rest (Python)": (best["simulate"] - best["fused"],
+                                median["simulate"] - median["fused"]),
+        "sampled motion: rows per chunk": (best["base"], median["base"]),
+        "sampled motion: loop on the rows": (best["loop"], median["loop"]),
     }
     scaling = {}
     mechanisms = {n: custom(n) for n in (1, 2, 3, 4, 6, 8)}
@@ -123,6 +134,10 @@ def main() -> int:
     doc = {
         "times_ms": {name: {"best": 1e3 * b, "median": 1e3 * m} for name, (b, m) in rows.items()},
         "ratio_simulate_to_floor": best["simulate"] / best["floor"],
+        # each round times both back to back: the median of those ratios moves least when
+        # the machine's speed drifts during the run
+        "ratio_simulate_to_floor_paired_median": statistics.median(
+            s / f for s, f in zip(times["simulate"], times["floor"], strict=True)),
         "floor_agreement_deg": agree,
         "taglines_ms": {str(n): 1e3 * t for n, t in scaling.items()},
         "taglines_ratio_to_3": {str(n): t / scaling[3] for n, t in scaling.items()},
@@ -130,10 +145,11 @@ def main() -> int:
     if args.json:
         print(json.dumps(doc, indent=2))
         return 0
-    print(f"{'what':<34}{'best [ms]':>12}{'median [ms]':>14}")
+    print(f"{'what':<38}{'best [ms]':>12}{'median [ms]':>14}")
     for name, v in doc["times_ms"].items():
-        print(f"{name:<34}{v['best']:>12.3f}{v['median']:>14.3f}")
-    print(f"ratio simulate / floor (best): {doc['ratio_simulate_to_floor']:.2f} "
+        print(f"{name:<38}{v['best']:>12.3f}{v['median']:>14.3f}")
+    print(f"ratio simulate / floor: {doc['ratio_simulate_to_floor']:.2f} of the bests, "
+          f"{doc['ratio_simulate_to_floor_paired_median']:.2f} the median of the rounds "
           f"(target <= 1.3); the two agree to {agree:.1e} deg")
     print(f"{'taglines':<10}{'best [ms]':>12}{'/ 3 taglines':>14}")
     for n, t in scaling.items():

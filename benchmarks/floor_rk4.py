@@ -7,6 +7,8 @@ loop: the ship motion and the base kinematics are computed inline at the half-st
 taglines, and the 16 output variables of a run (crane-frame and inertial swing, tensions,
 hoist tension, payload position, tagline lengths, ship angles) go into one preallocated array.
 No generality, no Python between steps: what a hand-tuned special-purpose program would do.
+Compiled with the options of cditm's own kernels (IEEE arithmetic, ``error_model="numpy"``: a
+division by zero gives inf or NaN instead of a Python exception, so no check per division).
 ``bench_core.py`` reports the ratio of ``cditm.simulate`` to it, measured in the same run, and
 checks that both give the same trajectory.
 """
@@ -21,7 +23,7 @@ from numba import njit
 N_OUT = 16
 
 
-@njit(cache=True, nogil=True, fastmath=False)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _base(t, amp_x, amp_y, w, ship, out):  # pragma: no cover - compiled
     """D, D', D'' and the anchors' position/velocity at time t (roll/pitch only, slew 0)."""
     sx, cx = math.sin(w * t), math.cos(w * t)
@@ -60,7 +62,7 @@ def _base(t, amp_x, amp_y, w, ship, out):  # pragma: no cover - compiled
     out[7, 1] = ay
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _rhs(y, b, length, mass, grav, fs, delta, c, dy, obs):  # pragma: no cover - compiled
     psi_i, psi_o, wi, wo = y[0], y[1], y[2], y[3]
     ci, si = math.cos(psi_i), math.sin(psi_i)
@@ -94,7 +96,7 @@ def _rhs(y, b, length, mass, grav, fs, delta, c, dy, obs):  # pragma: no cover -
     obs[7], obs[8], obs[9] = px, py, pz
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _write(out, j, y, b, length, obs):  # pragma: no cover - compiled
     deg = 180.0 / math.pi
     co, si, ci, so = math.cos(y[1]), math.sin(y[0]), math.cos(y[0]), math.sin(y[1])
@@ -115,7 +117,7 @@ def _write(out, j, y, b, length, obs):  # pragma: no cover - compiled
     out[15, j] = b[7, 1] * deg
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def floor_run(y0, n_steps, h, amp_x, amp_y, w, ship, length, mass, grav, fs, delta, c, out
               ):  # pragma: no cover - compiled
     """Integrate ``n_steps`` steps of ``h`` from ``y0``, one sample per step into ``out``."""

@@ -18,6 +18,7 @@ from cditm.kinematics import (
     swing_angles,
     swing_unit_vector,
 )
+from cditm.solvers.problem import Problem
 
 
 def paper_payload_position(c, th1x, th1y, th2z, th2y, psi_i, psi_o):
@@ -216,10 +217,12 @@ def test_fused_regular_rows_equal_the_sampled_path():
     t = (10 + np.arange(501)) * h
     ref = _compiled_rows(geo, exc.sample(t))
     out = np.empty((t.size, base_width(3)))
-    amp, omega, phase = exc.harmonic()
     points = np.stack([geo.D, geo.F, geo.N, geo.S])
-    fill_rows_regular(10.0, h, amp, omega, phase, np.ascontiguousarray(geo.to_ship(points)),
-                      np.ascontiguousarray(rot("z", geo.slew)), out)
+    problem = Problem(law=None, excitation=exc, ship_points=np.ascontiguousarray(
+        geo.to_ship(points)), slew=np.ascontiguousarray(rot("z", geo.slew)), model=np.zeros(0),
+        lines=np.zeros((3, 0)), lp=np.zeros(0), y0=np.zeros(4), t_end=1.0, sample_dt=1.0,
+        n_rows=0)
+    fill_rows_regular(10.0, h, problem.motion, out)
     np.testing.assert_allclose(out, ref, rtol=0, atol=1e-14)
 
 

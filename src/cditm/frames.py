@@ -128,14 +128,24 @@ class CraneGeometry:
     ship_offset: np.ndarray
     slew: float
 
-    @property
+    @functools.cached_property
     def anchors(self) -> np.ndarray:
-        """Tagline anchors F, N, S as rows, shape (3, 3), crane frame [m]."""
-        return np.stack([self.F, self.N, self.S])
+        """Tagline anchors F, N, S as rows, shape (3, 3), crane frame [m] (read-only)."""
+        return _read_only(np.stack([self.F, self.N, self.S]))
+
+    @functools.cached_property
+    def slew_matrix(self) -> np.ndarray:
+        """``Rz(theta2z)`` (eq. 2), shape (3, 3), read-only."""
+        return _read_only(rot("z", self.slew))
 
     def to_ship(self, points: np.ndarray) -> np.ndarray:
         """Crane-frame points (..., 3) as ship-frame coordinates ``P2 + Rz(theta2z)^T p``."""
-        return self.ship_offset + points @ rot("z", self.slew)
+        return self.ship_offset + points @ self.slew_matrix
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a
 
 
 def jib_axes(config: Config) -> tuple[np.ndarray, np.ndarray]:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import numbers
 import time
@@ -37,6 +36,7 @@ from cditm.laws import TensionLaw, make_law
 from cditm.mechanism import Mechanism, load_mechanism
 from cditm.results import OPTIONAL, VARIABLES, SimulationResult, tension_names
 from cditm.solvers import SCIPY_METHODS, Problem, Trajectory, solve_rk4, solve_scipy
+from cditm.solvers.problem import regular_motion
 from cditm.statics import Statics, solve_statics
 
 METHODS = ("rk4", *SCIPY_METHODS)
@@ -102,8 +102,7 @@ def build_problem(
     geo = resolve_mechanism(config)
     statics = solve_statics(config) if law.uses_taglines and geo.n_lines else None
     crane = crane_geometry(config)
-    ship_points = np.ascontiguousarray(crane.to_ship(np.vstack([crane.D[None, :],
-                                                                geo.anchors])))
+    ship_points = crane.to_ship(np.vstack([crane.D[None, :], geo.anchors]))
     n_lines = geo.n_lines
     model = np.zeros(N_MODEL)
     model[M_L], model[M_M], model[M_G], model[M_N] = config.L_PD, config.m_P, config.g, n_lines
@@ -111,33 +110,35 @@ def build_problem(
     model[M_PSI_I_LIMIT] = math.radians(psi_i_limit_deg)
     lines = tagline_table(config, geo, statics)
     swing = initial_swing(config, statics)
-    problem = Problem(
-        law=law, excitation=excitation, ship_points=ship_points,
-        slew=np.ascontiguousarray(rot("z", crane.slew)), model=model, lines=lines,
-        lp=np.ascontiguousarray(law.law_parameters(statics), dtype=float),
-        y0=swing, t_end=t_end, sample_dt=sample_dt, n_rows=0,
-    )
-    base0 = problem.base_rows(0, 0.0, 1)[0]
-    law_y0 = law.initial_states(statics, _lengths_at(base0, swing, lines, config, n_lines))
+    slew = crane.slew_matrix.copy()
+    common = dict(law=law, excitation=excitation, ship_points=ship_points, slew=slew,
+                  model=model, lines=lines,
+                  lp=np.ascontiguousarray(law.law_parameters(statics), dtype=float),
+                  t_end=t_end, sample_dt=sample_dt,
+                  motion=regular_motion(excitation, ship_points, slew))
+    law_y0 = np.zeros(0)
+    if law.n_states(n_lines):  # the law's states start from the lengths at t = 0
+        base0 = Problem(**common, y0=swing, n_rows=0).base_rows(0, 0.0, 1)[0]
+        law_y0 = law.initial_states(statics, _lengths_at(base0, swing, lines, n_lines))
     y0 = np.concatenate([swing, law_y0])
     rows, units = output_layout(law, geo, y0.size)
     n_rows = y0.size + N_CORE + 3 * n_lines + len(law.output_variables(geo.names))
-    problem = dataclasses.replace(problem, y0=y0, n_rows=n_rows, output_rows=rows,
-                                  output_units=units)
+    problem = Problem(**common, y0=y0, n_rows=n_rows, output_rows=rows, output_units=units)
     _ = problem.n_samples  # validates t_end against sample_dt before any work
     return problem, statics, geo
 
 
-def _lengths_at(base0: np.ndarray, swing: np.ndarray, lines: np.ndarray, config: Config,
-                n_lines: int) -> np.ndarray:
+def _lengths_at(base0: np.ndarray, swing: np.ndarray, lines: np.ndarray, n_lines: int
+                ) -> np.ndarray:
     """Tagline lengths [m] at t = 0 from the base row and the initial swing."""
     from cditm.core.layout import B_D, B_LINE_W, B_LINES
 
-    u = swing_unit_vector(swing[0], swing[1])
-    q = base0[B_D:B_D + 3] + lines[:, L_ARM, None] * u
-    anchors = np.array([base0[B_LINES + B_LINE_W * k:B_LINES + B_LINE_W * k + 3]
-                        for k in range(n_lines)]).reshape(n_lines, 3)
-    return np.linalg.norm(anchors - q, axis=1)
+    co = math.cos(swing[1])
+    u = np.array([co * math.sin(swing[0]), -math.sin(swing[1]), -co * math.cos(swing[0])])
+    q = base0[B_D:B_D + 3] + lines[:, L_ARM, None] * u  # as swing_unit_vector
+    anchors = base0[B_LINES:B_LINES + B_LINE_W * n_lines].reshape(n_lines, B_LINE_W)[:, :3]
+    d = anchors - q
+    return np.sqrt(np.einsum("ij,ij->i", d, d))
 
 
 def simulate(

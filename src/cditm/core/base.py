@@ -7,8 +7,10 @@ differences). ``ship_points`` holds the points already in the ship frame, ``P2 +
 row 0 the jib tip D, then one row per tagline anchor. Rows are written in the layout of
 :mod:`cditm.core.layout`.
 
-:func:`fill_rows` takes sampled ship motion (any excitation); :func:`fill_rows_regular`
-computes the regular roll and pitch ``theta = A sin(w t + phase)`` itself, in the same pass.
+:func:`fill_rows` takes sampled ship motion (any excitation); :func:`regular_row` computes the
+regular roll and pitch ``theta = A sin(w t + phase)`` itself, in the same pass, from the
+regular-motion vector of :mod:`cditm.core.layout`; the RK4 loop calls it at each step's times
+(:func:`cditm.core.rk4.chunk_body`) and :func:`fill_rows_regular` fills a block of rows.
 """
 
 from __future__ import annotations
@@ -18,10 +20,24 @@ import math
 import numpy as np
 from numba import njit
 
-from cditm.core.layout import B_ANGLES, B_D, B_DA, B_DV, B_LINE_W, B_LINES, B_ORIGIN, B_R02
+from cditm.core.layout import (
+    B_ANGLES,
+    B_D,
+    B_DA,
+    B_DV,
+    B_LINE_W,
+    B_LINES,
+    B_ORIGIN,
+    B_R02,
+    G_AMP,
+    G_OMEGA,
+    G_PHASE,
+    G_RZ,
+    G_SHIP,
+)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _rot_t(axis, th, w, al, m0, m1, m2):  # pragma: no cover - compiled
     """Transpose of the eq. 2 matrix about ``axis`` (0 x, 1 y, 2 z) and its time derivatives."""
     c, s = math.cos(th), math.sin(th)
@@ -50,7 +66,7 @@ def _rot_t(axis, th, w, al, m0, m1, m2):  # pragma: no cover - compiled
     m2[a, b] = -sign * s2
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _mul(a, b, out, scale, accumulate):  # pragma: no cover - compiled
     """``out (+)= scale * a @ b`` for 3 x 3 matrices."""
     for i in range(3):
@@ -59,7 +75,7 @@ def _mul(a, b, out, scale, accumulate):  # pragma: no cover - compiled
             out[i, j] = out[i, j] + v if accumulate else v
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _write_row(out, n, ang, rate, acc, pos, vel, accel, ship, rz, m):  # pragma: no cover
     """One base-motion row from ship angles/rates/accelerations and origin motion."""
     z0, z1, z2, y0, y1, y2, x0, x1, x2 = m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]
@@ -105,7 +121,7 @@ def _write_row(out, n, ang, rate, acc, pos, vel, accel, ship, rz, m):  # pragma:
         out[n, B_ORIGIN + i] = pos[i]
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def fill_rows(angles, rates, accels, pos, vel, acc, ship, rz, out):  # pragma: no cover
     """Base-motion rows at the times of sampled ship motion (arrays of shape (n, 3))."""
     m = np.empty((15, 3, 3))
@@ -113,20 +129,25 @@ def fill_rows(angles, rates, accels, pos, vel, acc, ship, rz, out):  # pragma: n
         _write_row(out, n, angles[n], rates[n], accels[n], pos[n], vel[n], acc[n], ship, rz, m)
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _regular_row(out, n, t, amp, omega, phase, ship, rz):  # pragma: no cover - compiled
-    """One row for pitch/roll ``theta_k = amp_k sin(omega t + phase_k)``, no yaw, fixed origin.
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def regular_row(out, n, t, motion):  # pragma: no cover - compiled
+    """Row ``n`` of ``out`` at time ``t`` [s] for the regular-motion vector ``motion``.
 
-    ``A = Ry^T Rx^T`` in closed form with its first and second partial derivatives in pitch
-    (a) and roll (b); ``A' = A_a a' + A_b b'``, ``A'' = A_a a'' + A_b b'' + A_aa a'^2 +
-    2 A_ab a' b' + A_bb b'^2`` (the same quantities as :func:`_write_row`, fewer operations).
+    Pitch and roll ``theta_k = amp_k sin(omega t + phase_k)``, no yaw, fixed origin (layout:
+    :mod:`cditm.core.layout`). ``A = Ry^T Rx^T`` in closed form with its first and second
+    partial derivatives in pitch (a) and roll (b); ``A' = A_a a' + A_b b'``, ``A'' = A_a a'' +
+    A_b b'' + A_aa a'^2 + 2 A_ab a' b' + A_bb b'^2`` (the quantities of :func:`_write_row`,
+    fewer operations).
     """
-    sa, ca = math.sin(omega * t + phase[0]), math.cos(omega * t + phase[0])
-    sb, cb = math.sin(omega * t + phase[1]), math.cos(omega * t + phase[1])
-    a = amp[0] * sa
-    da, dda = amp[0] * omega * ca, -amp[0] * omega * omega * sa
-    b = amp[1] * sb
-    db, ddb = amp[1] * omega * cb, -amp[1] * omega * omega * sb
+    omega = motion[G_OMEGA]
+    sa, ca = math.sin(omega * t + motion[G_PHASE]), math.cos(omega * t + motion[G_PHASE])
+    sb = math.sin(omega * t + motion[G_PHASE + 1])
+    cb = math.cos(omega * t + motion[G_PHASE + 1])
+    amp_a, amp_b = motion[G_AMP], motion[G_AMP + 1]
+    a = amp_a * sa
+    da, dda = amp_a * omega * ca, -amp_a * omega * omega * sa
+    b = amp_b * sb
+    db, ddb = amp_b * omega * cb, -amp_b * omega * omega * sb
     c1, s1 = math.cos(a), math.sin(a)
     c2, s2 = math.cos(b), math.sin(b)
     m = ((c2, s2 * s1, s2 * c1), (0.0, c1, -s1), (-s2, c2 * s1, c2 * c1))
@@ -135,14 +156,15 @@ def _regular_row(out, n, t, amp, omega, phase, ship, rz):  # pragma: no cover - 
     maa = ((0.0, -s2 * s1, -s2 * c1), (0.0, -c1, s1), (0.0, -c2 * s1, -c2 * c1))
     mbb = ((-c2, -s2 * s1, -s2 * c1), (0.0, 0.0, 0.0), (s2, -c2 * s1, -c2 * c1))
     mab = ((0.0, c2 * c1, -c2 * s1), (0.0, 0.0, 0.0), (0.0, -s2 * c1, s2 * s1))
-    for p in range(ship.shape[0]):  # D, then the anchors
+    n_points = (motion.size - G_SHIP) // 3
+    for p in range(n_points):  # D, then the anchors
         base = B_D if p == 0 else B_LINES + B_LINE_W * (p - 1)
         for i in range(3):
             r0 = 0.0
             r1 = 0.0
             r2 = 0.0
             for j in range(3):
-                x = ship[p, j]
+                x = motion[G_SHIP + 3 * p + j]
                 r0 += m[i][j] * x
                 r1 += (ma[i][j] * da + mb[i][j] * db) * x
                 r2 += (ma[i][j] * dda + mb[i][j] * ddb + maa[i][j] * da * da
@@ -155,20 +177,19 @@ def _regular_row(out, n, t, amp, omega, phase, ship, rz):  # pragma: no cover - 
                 out[n, base + i] = r0
                 out[n, base + 3 + i] = r1
     for i in range(3):  # R02 = Rz(theta2z) A^T
+        rz0 = motion[G_RZ + 3 * i]
+        rz1 = motion[G_RZ + 3 * i + 1]
+        rz2 = motion[G_RZ + 3 * i + 2]
         for j in range(3):
-            out[n, B_R02 + 3 * i + j] = rz[i, 0] * m[j][0] + rz[i, 1] * m[j][1] + rz[i, 2] * m[j][2]
+            out[n, B_R02 + 3 * i + j] = rz0 * m[j][0] + rz1 * m[j][1] + rz2 * m[j][2]
         out[n, B_ORIGIN + i] = 0.0
     out[n, B_ANGLES] = a
     out[n, B_ANGLES + 1] = b
     out[n, B_ANGLES + 2] = 0.0
 
 
-@njit(cache=True, nogil=True)
-def fill_rows_regular(i0, h, amp, omega, phase, ship, rz, out):  # pragma: no cover
-    """Base-motion rows at ``(i0 + n) h`` for ``theta_k = amp_k sin(omega t + phase_k)``.
-
-    ``amp``, ``phase`` [rad] of pitch and roll (yaw must be zero); ``omega`` [rad/s]. The ship
-    origin is fixed.
-    """
+@njit(cache=True, nogil=True, error_model="numpy")
+def fill_rows_regular(i0, h, motion, out):  # pragma: no cover - compiled
+    """Base-motion rows at ``(i0 + n) h`` [s] for the regular-motion vector ``motion``."""
     for n in range(out.shape[0]):
-        _regular_row(out, n, (i0 + n) * h, amp, omega, phase, ship, rz)
+        regular_row(out, n, (i0 + n) * h, motion)

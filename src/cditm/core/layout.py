@@ -19,6 +19,13 @@ Model vector: :data:`M_L` hoist length L_PD [m], :data:`M_M` payload mass [kg], 
 gravity [m/s^2], :data:`M_N` number of taglines, :data:`M_PSI_O_LIMIT` and
 :data:`M_PSI_I_LIMIT` the swing magnitudes [rad] at which a run stops.
 
+Regular-motion vector (empty: the solver passes precomputed base rows instead), for ship
+motion ``theta_k = amp_k sin(omega t + phase_k)`` in pitch and roll with no yaw and a fixed
+origin, which the loop turns into base rows itself: :data:`G_AMP` pitch and roll amplitudes
+[rad] (2), :data:`G_OMEGA` angular frequency [rad/s], :data:`G_PHASE` pitch and roll phases
+[rad] (2), :data:`G_RZ` the slew rotation ``Rz(theta2z)`` row-major (9), then from
+:data:`G_SHIP` the jib tip D and the tagline anchors in the ship frame [m] (3 per point).
+
 Tagline table, one row per tagline: :data:`L_FS` pre-tension F_s [N], :data:`L_DELTA` band
 half-width delta [N] (eq. 24), :data:`L_ARM` distance from D to the attachment point Q along the
 hoist, ``L_PD - attach`` [m], :data:`L_LEVER` its ratio to L_PD (1 at the payload),
@@ -51,6 +58,15 @@ B_LINE_W = 6  # anchor position (3) then velocity (3)
 def base_width(n_lines: int) -> int:
     """Width of a base-motion row for ``n_lines`` taglines."""
     return B_LINES + B_LINE_W * n_lines
+
+
+# regular-motion vector
+G_AMP, G_OMEGA, G_PHASE, G_RZ, G_SHIP = 0, 2, 3, 5, 14
+
+
+def regular_width(n_lines: int) -> int:
+    """Size of the regular-motion vector for ``n_lines`` taglines."""
+    return G_SHIP + 3 * (n_lines + 1)
 
 
 # model vector

@@ -74,7 +74,7 @@ from cditm.core.layout import (
 DEG = 180.0 / math.pi
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def clip(x, lo, hi):  # pragma: no cover - compiled
     """``x`` clipped to ``[lo, hi]``, comparing real parts (complex-step safe)."""
     if x.real < lo:
@@ -84,7 +84,7 @@ def clip(x, lo, hi):  # pragma: no cover - compiled
     return x
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # pragma: no cover
     """Write ``dy/dt`` of state ``y`` and the scratch observations at base row ``row``.
 
@@ -159,7 +159,7 @@ def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # 
     derivatives(y, lines, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def write_sample(outputs, y, base, row, model, lines, lp, obs, out, j):  # pragma: no cover
     """Write sample ``j`` of ``out`` from state ``y`` and the observations of its evaluation.
 
@@ -202,13 +202,13 @@ def write_sample(outputs, y, base, row, model, lines, lp, obs, out, j):  # pragm
     return math.isfinite(obs[O_HOIST])
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def no_states(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     """Law-state hook of a law without states of its own: nothing to do."""
     return
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def no_outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - compiled
     """Output hook of a law without output columns of its own: nothing to write."""
     return

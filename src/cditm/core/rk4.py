@@ -2,8 +2,11 @@
 
 :func:`chunk_body` is inlined into one module-level wrapper per law (in the law's module), which
 numba caches on disk: no closures, so a new process loads every loop from the cache and the
-cache does not grow. The base motion comes precomputed for the chunk on the half-step grid: rows
-``2i, 2i + 1, 2i + 2`` hold it at the start, middle and end of step i.
+cache does not grow. The base motion comes precomputed for the chunk on the half-step grid (rows
+``2i, 2i + 1, 2i + 2`` hold it at the start, middle and end of step i), or, for regular roll
+and pitch, the loop computes it itself from the regular-motion vector
+(:func:`cditm.core.base.regular_row`), one block of rows before every block of steps, so one
+compiled call runs any number of steps.
 
 Samples are written from the first evaluation (k1) of every step that starts on a sample time,
 so the observations cost nothing extra; the sample at the end of the run comes from one more
@@ -17,6 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
+from cditm.core.base import regular_row
 from cditm.core.layout import (
     M_N,
     M_PSI_I_LIMIT,
@@ -31,16 +35,19 @@ from cditm.core.layout import (
 from cditm.core.pendulum import evaluate, write_sample
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def chunk_body(tension, derivatives, outputs, y, base, h, k0, n_steps, stride, final, j_base,
-               model, lines, lp, out, dy_last):  # pragma: no cover - compiled
+               model, lines, lp, out, dy_last, motion):  # pragma: no cover - compiled
     """Advance ``y`` in place by ``n_steps`` RK4 steps of ``h`` [s], from global step ``k0``.
 
     Every global step index ``k`` with ``k % stride == 0`` writes sample ``k // stride - j_base``
     of ``out``; with ``final`` the state after the last step is evaluated once more (its
     derivative into ``dy_last``) and written as the sample ``(k0 + n_steps) // stride - j_base``.
     Returns ``(status, steps_done)``: status 0, or why the run stopped (non-finite value, swing
-    beyond the limits of the model vector).
+    beyond the limits of the model vector). With a non-empty regular-motion vector ``motion``
+    the loop computes the base rows itself, block by block: as many steps at a time as the
+    rows of ``base`` hold (``2 m + 1`` rows for ``m`` steps); otherwise ``base`` holds the rows
+    of all ``n_steps`` steps.
     """
     n = y.size
     k1 = np.empty(n)
@@ -53,37 +60,51 @@ def chunk_body(tension, derivatives, outputs, y, base, h, k0, n_steps, stride, f
     sixth = h / 6.0
     psi_o_limit = model[M_PSI_O_LIMIT]
     psi_i_limit = model[M_PSI_I_LIMIT]
-    for i in range(n_steps):
-        r = 2 * i
-        evaluate(tension, derivatives, y, base, r, model, lines, lp, k1, obs)
-        k = k0 + i
-        if k % stride == 0:
-            if not write_sample(outputs, y, base, r, model, lines, lp, obs, out,
-                                k // stride - j_base):
-                return STATUS_NONFINITE, i
-        for q in range(n):
-            tmp[q] = y[q] + half * k1[q]
-        evaluate(tension, derivatives, tmp, base, r + 1, model, lines, lp, k2, obs)
-        for q in range(n):
-            tmp[q] = y[q] + half * k2[q]
-        evaluate(tension, derivatives, tmp, base, r + 1, model, lines, lp, k3, obs)
-        for q in range(n):
-            tmp[q] = y[q] + h * k3[q]
-        evaluate(tension, derivatives, tmp, base, r + 2, model, lines, lp, k4, obs)
-        finite = True
-        for q in range(n):
-            y[q] += sixth * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
-            if not math.isfinite(y[q]):
-                finite = False
-        if not finite:
-            return STATUS_NONFINITE, i + 1
-        if abs(y[1]) > psi_o_limit:
-            return STATUS_PSI_O_LIMIT, i + 1
-        if abs(y[0]) > psi_i_limit:
-            return STATUS_PSI_I_LIMIT, i + 1
+    fused = motion.size > 0
+    # fused: blocks of as many steps as the rows of ``base`` hold, each filled first
+    block = (base.shape[0] - 1) // 2 if fused else n_steps
+    i0 = 0
+    m = 0
+    while True:
+        m = min(block, n_steps - i0)
+        if fused:  # the half-step times (2k + n) h/2, as the precomputed grid has them
+            for row in range(2 * m + 1):
+                regular_row(base, row, (2 * (k0 + i0) + row) * half, motion)
+        for ii in range(m):
+            i = i0 + ii
+            r = 2 * ii
+            k = k0 + i
+            evaluate(tension, derivatives, y, base, r, model, lines, lp, k1, obs)
+            if k % stride == 0:
+                if not write_sample(outputs, y, base, r, model, lines, lp, obs, out,
+                                    k // stride - j_base):
+                    return STATUS_NONFINITE, i
+            for q in range(n):
+                tmp[q] = y[q] + half * k1[q]
+            evaluate(tension, derivatives, tmp, base, r + 1, model, lines, lp, k2, obs)
+            for q in range(n):
+                tmp[q] = y[q] + half * k2[q]
+            evaluate(tension, derivatives, tmp, base, r + 1, model, lines, lp, k3, obs)
+            for q in range(n):
+                tmp[q] = y[q] + h * k3[q]
+            evaluate(tension, derivatives, tmp, base, r + 2, model, lines, lp, k4, obs)
+            finite = True
+            for q in range(n):
+                y[q] += sixth * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
+                if not math.isfinite(y[q]):
+                    finite = False
+            if not finite:
+                return STATUS_NONFINITE, i + 1
+            if abs(y[1]) > psi_o_limit:
+                return STATUS_PSI_O_LIMIT, i + 1
+            if abs(y[0]) > psi_i_limit:
+                return STATUS_PSI_I_LIMIT, i + 1
+        i0 += m
+        if i0 >= n_steps:
+            break
     if final:
-        evaluate(tension, derivatives, y, base, 2 * n_steps, model, lines, lp, dy_last, obs)
-        if not write_sample(outputs, y, base, 2 * n_steps, model, lines, lp, obs, out,
+        evaluate(tension, derivatives, y, base, 2 * m, model, lines, lp, dy_last, obs)
+        if not write_sample(outputs, y, base, 2 * m, model, lines, lp, obs, out,
                             (k0 + n_steps) // stride - j_base):
             return STATUS_NONFINITE, n_steps
     return STATUS_OK, n_steps

@@ -65,7 +65,7 @@ B_S0, B_BW, B_K = 0, 1, 2
 N_S = 4  # sensor states: swing [rad] and rates [rad/s]
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _command(p0, k, y, lines, lp):  # pragma: no cover - compiled
     s0 = int(lp[p0 + B_S0])
     u = 0.0 * y[0]
@@ -75,7 +75,7 @@ def _command(p0, k, y, lines, lp):  # pragma: no cover - compiled
     return lines[k, L_FS] + clip(u, -delta, delta)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _crane_sensor(p0, y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     s0 = int(lp[p0 + B_S0])
     bw = lp[p0 + B_BW]
@@ -92,7 +92,7 @@ def _crane_sensor(p0, y, lines, lp, obs, dy, n_lines):  # pragma: no cover - com
         dy[s0 + 2 + a] = bw * (rate - y[s0 + 2 + a])
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _inertial_sensor(p0, y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     s0 = int(lp[p0 + B_S0])
     bw = lp[p0 + B_BW]
@@ -101,84 +101,84 @@ def _inertial_sensor(p0, y, lines, lp, obs, dy, n_lines):  # pragma: no cover - 
         dy[s0 + i] = bw * (y[i] - lp[m0 + i] - y[s0 + i])
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     return _command(0, k, y, lines, lp)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     _crane_sensor(0, y, lines, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     _inertial_sensor(0, y, lines, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     evaluate(crane_tension, crane_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                dy_last):  # pragma: no cover - compiled
+                dy_last, motion):  # pragma: no cover - compiled
     return chunk_body(crane_tension, crane_derivatives, no_outputs, y, base, h, k0, n_steps,
-                      stride, final, j_base, model, lines, lp, out, dy_last)
+                      stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     evaluate(crane_tension, inertial_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                   dy_last):  # pragma: no cover - compiled
+                   dy_last, motion):  # pragma: no cover - compiled
     return chunk_body(crane_tension, inertial_derivatives, no_outputs, y, base, h, k0,
-                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last)
+                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _winch_command(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     return _command(LP_LAW, k, y, lines, lp)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_winch_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     track_command(_winch_command, y, lines, lp, obs, dy, n_lines)
     _crane_sensor(LP_LAW, y, lines, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_winch_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     track_command(_winch_command, y, lines, lp, obs, dy, n_lines)
     _inertial_sensor(LP_LAW, y, lines, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_winch_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     evaluate(_rope, crane_winch_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_winch_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                      dy_last):  # pragma: no cover - compiled
+                      dy_last, motion):  # pragma: no cover - compiled
     return chunk_body(_rope, crane_winch_derivatives, winch_outputs, y, base, h, k0, n_steps,
-                      stride, final, j_base, model, lines, lp, out, dy_last)
+                      stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_winch_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     evaluate(_rope, inertial_winch_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_winch_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                         dy_last):  # pragma: no cover - compiled
+                         dy_last, motion):  # pragma: no cover - compiled
     return chunk_body(_rope, inertial_winch_derivatives, winch_outputs, y, base, h, k0,
-                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last)
+                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
 @dataclass(frozen=True)

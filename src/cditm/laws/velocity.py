@@ -57,14 +57,14 @@ B_S0, B_GAIN, B_BW, B_ALLOC = 0, 1, 2, 3
 
 
 # ---------------------------------------------------------------- compiled pieces, any offset
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _crane_command(p0, k, y, lines, lp):  # pragma: no cover - compiled
     s = y[int(lp[p0 + B_S0]) + k]  # filtered dL_k/dt [m/s]
     delta = lines[k, L_DELTA]
     return lines[k, L_FS] + clip(lp[p0 + B_GAIN] * s, -delta, delta)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _crane_sensor(p0, y, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     s0 = int(lp[p0 + B_S0])
     bw = lp[p0 + B_BW]
@@ -72,7 +72,7 @@ def _crane_sensor(p0, y, lp, obs, dy, n_lines):  # pragma: no cover - compiled
         dy[s0 + k] = bw * (obs[O_LINES + O_LINE_W * k + O_LDOT] - y[s0 + k])
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _inertial_command(p0, k, y, lines, lp):  # pragma: no cover - compiled
     s0 = int(lp[p0 + B_S0])
     a = lp[p0 + B_ALLOC + 2 * k]
@@ -82,7 +82,7 @@ def _inertial_command(p0, k, y, lines, lp):  # pragma: no cover - compiled
     return lines[k, L_FS] + clip(-lp[p0 + B_GAIN] * v, -delta, delta)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _inertial_sensor(p0, y, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     s0 = int(lp[p0 + B_S0])
     bw = lp[p0 + B_BW]
@@ -91,95 +91,95 @@ def _inertial_sensor(p0, y, lp, obs, dy, n_lines):  # pragma: no cover - compile
 
 
 # ---------------------------------------------------------------- ideal actuator (p0 = 0)
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     return _crane_command(0, k, y, lines, lp)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     _crane_sensor(0, y, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     return _inertial_command(0, k, y, lines, lp)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     _inertial_sensor(0, y, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     evaluate(crane_tension, crane_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                dy_last):  # pragma: no cover - compiled
+                dy_last, motion):  # pragma: no cover - compiled
     return chunk_body(crane_tension, crane_derivatives, no_outputs, y, base, h, k0, n_steps,
-                      stride, final, j_base, model, lines, lp, out, dy_last)
+                      stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     evaluate(inertial_tension, inertial_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                   dy_last):  # pragma: no cover - compiled
+                   dy_last, motion):  # pragma: no cover - compiled
     return chunk_body(inertial_tension, inertial_derivatives, no_outputs, y, base, h, k0,
-                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last)
+                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
 # ---------------------------------------------------------------- winch (p0 = LP_LAW)
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _crane_winch_command(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     return _crane_command(LP_LAW, k, y, lines, lp)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def _inertial_winch_command(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     return _inertial_command(LP_LAW, k, y, lines, lp)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_winch_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     track_command(_crane_winch_command, y, lines, lp, obs, dy, n_lines)
     _crane_sensor(LP_LAW, y, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_winch_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     track_command(_inertial_winch_command, y, lines, lp, obs, dy, n_lines)
     _inertial_sensor(LP_LAW, y, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_winch_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     evaluate(_rope, crane_winch_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def crane_winch_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                      dy_last):  # pragma: no cover - compiled
+                      dy_last, motion):  # pragma: no cover - compiled
     return chunk_body(_rope, crane_winch_derivatives, winch_outputs, y, base, h, k0, n_steps,
-                      stride, final, j_base, model, lines, lp, out, dy_last)
+                      stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_winch_rhs(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     evaluate(_rope, inertial_winch_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def inertial_winch_chunk(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                         dy_last):  # pragma: no cover - compiled
+                         dy_last, motion):  # pragma: no cover - compiled
     return chunk_body(_rope, inertial_winch_derivatives, winch_outputs, y, base, h, k0,
-                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last)
+                      n_steps, stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
 # ---------------------------------------------------------------- the laws

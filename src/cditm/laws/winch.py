@@ -99,7 +99,7 @@ WINCH_VARIABLES: dict[str, tuple[str, str]] = {
 }
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
     """Eq. 23 before clamping at zero: ``k (r q + (L - L_s) + F_s / k)`` [N]; < 0: slack."""
     stiff = lp[LP_K]
@@ -107,7 +107,7 @@ def tension(k, y, lines, lp, length, ldot):  # pragma: no cover - compiled
                     + lines[k, L_FS] / stiff)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _winch_derivatives(tracking, y, lines, lp, obs, dy, n_lines):  # pragma: no cover
     """Eq. 22 and the controllers (module docstring), from the tensions already in ``obs``."""
     r = lp[LP_R]
@@ -162,25 +162,25 @@ def _winch_derivatives(tracking, y, lines, lp, obs, dy, n_lines):  # pragma: no 
         obs[o + S_TREF] = ref
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def deadband_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     """Dead-band valve: closed inside the eq. 24 band."""
     _winch_derivatives(False, y, lines, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def tracking_derivatives(y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     """Tracking of the eq. 24 damping command."""
     _winch_derivatives(True, y, lines, lp, obs, dy, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - compiled
     """Per winch: q [deg], q' [deg/s], line speed, torque, power, stretch, T_ref (in order)."""
     _outputs(y, obs, lines, lp, out, col, j, n_lines)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def deadband_outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - compiled
     """:func:`outputs`, then the valve spool position of each winch."""
     _outputs(y, obs, lines, lp, out, col, j, n_lines)
@@ -188,7 +188,7 @@ def deadband_outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cov
         out[col + 7 * n_lines + k, j] = y[N_SWING_STATES + 2 * n_lines + k] + 0.0
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - compiled
     r = lp[LP_R]
     for k in range(n_lines):
@@ -205,32 +205,32 @@ def _outputs(y, obs, lines, lp, out, col, j, n_lines):  # pragma: no cover - com
         out[col + 6 * n_lines + k, j] = obs[o + S_TREF] + 0.0
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def rhs_deadband(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     """One evaluation of ``winch-deadband``'s right-hand side."""
     evaluate(tension, deadband_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def rhs_tracking(y, base, row, model, lines, lp, dy, obs):  # pragma: no cover - compiled
     """One evaluation of ``winch-tracking``'s right-hand side."""
     evaluate(tension, tracking_derivatives, y, base, row, model, lines, lp, dy, obs)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def chunk_deadband(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                   dy_last):  # pragma: no cover - compiled
+                   dy_last, motion):  # pragma: no cover - compiled
     """RK4 chunk loop of ``winch-deadband`` (:func:`cditm.core.rk4.chunk_body`)."""
     return chunk_body(tension, deadband_derivatives, deadband_outputs, y, base, h, k0, n_steps,
-                      stride, final, j_base, model, lines, lp, out, dy_last)
+                      stride, final, j_base, model, lines, lp, out, dy_last, motion)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, error_model="numpy")
 def chunk_tracking(y, base, h, k0, n_steps, stride, final, j_base, model, lines, lp, out,
-                   dy_last):  # pragma: no cover - compiled
+                   dy_last, motion):  # pragma: no cover - compiled
     """RK4 chunk loop of ``winch-tracking`` (:func:`cditm.core.rk4.chunk_body`)."""
     return chunk_body(tension, tracking_derivatives, outputs, y, base, h, k0, n_steps, stride,
-                      final, j_base, model, lines, lp, out, dy_last)
+                      final, j_base, model, lines, lp, out, dy_last, motion)
 
 
 @dataclass(frozen=True)

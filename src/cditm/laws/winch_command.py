@@ -40,7 +40,7 @@ from cditm.statics import Statics
 LP_LAW = len(WINCH_PARAMS) + 1  # first parameter of the law's own block
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def track_command(command, y, lines, lp, obs, dy, n_lines):  # pragma: no cover - compiled
     """Eq. 22 under the tracking speed loop with the reference from ``command``."""
     r = lp[LP_R]

@@ -515,7 +515,7 @@ def _operating_point(config: Config, law: TensionLaw) -> tuple[_Point, Any, Any]
         # ship at rest R02 = Rz(theta2z), so the hoist direction is Rz^T of the crane-frame one
         swing[:2] = swing_angles(slew.T @ swing_unit_vector(*statics.rest_pose))
     row0, drow = _base_rows(ship_points, slew)
-    lengths = _lengths_at(row0[0].real, swing, lines, config, n_lines)
+    lengths = _lengths_at(row0[0].real, swing, lines, n_lines)
     x0 = np.concatenate([swing, law.initial_states(statics, lengths)])
     complex_lines = law.name == "constant"
     lines = np.ascontiguousarray(lines, dtype=complex if complex_lines else float)

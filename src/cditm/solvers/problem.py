@@ -10,14 +10,44 @@ import numpy as np
 
 from cditm.core import base as core_base
 from cditm.core.layout import (
+    G_AMP,
+    G_OMEGA,
+    G_PHASE,
+    G_RZ,
+    G_SHIP,
     STATUS_NONFINITE,
     STATUS_OK,
     STATUS_PSI_I_LIMIT,
     STATUS_PSI_O_LIMIT,
     base_width,
+    regular_width,
 )
 from cditm.errors import ConfigError
 from cditm.excitation import Excitation
+
+
+def regular_motion(excitation: Excitation, ship_points: np.ndarray, slew: np.ndarray
+                   ) -> np.ndarray:
+    """The regular-motion vector (:mod:`cditm.core.layout`) of a harmonic excitation.
+
+    ``ship_points``: jib tip D then the anchors, ship frame [m]; ``slew``: ``Rz(theta2z)``.
+    Empty for any other excitation: the solver then samples it into base rows.
+    """
+    harmonic = getattr(excitation, "harmonic", None)
+    spec = harmonic() if harmonic is not None else None
+    if spec is None:
+        return NO_MOTION
+    amp, omega, phase = spec
+    motion = np.empty(regular_width(ship_points.shape[0] - 1))
+    motion[G_AMP:G_AMP + 2] = amp[:2]
+    motion[G_OMEGA] = omega
+    motion[G_PHASE:G_PHASE + 2] = phase[:2]
+    motion[G_RZ:G_RZ + 9] = slew.ravel()
+    motion[G_SHIP:] = ship_points.ravel()
+    return motion
+
+
+NO_MOTION = np.zeros(0)  # an empty regular-motion vector: the loop reads precomputed base rows
 
 
 @dataclass(frozen=True)
@@ -48,6 +78,8 @@ class Problem:
         Row of each named output variable in that array.
     output_units : dict of str to (str, str)
         Unit and description of each named output variable.
+    motion : ndarray
+        The regular-motion vector (:func:`regular_motion`; made when not given).
     """
 
     law: Any
@@ -63,6 +95,7 @@ class Problem:
     n_rows: int
     output_rows: dict = field(default_factory=dict)
     output_units: dict = field(default_factory=dict)
+    motion: Any = None
 
     @property
     def n_samples(self) -> int:
@@ -79,6 +112,11 @@ class Problem:
         """Output times [s]."""
         return np.arange(self.n_samples + 1) * self.sample_dt
 
+    def __post_init__(self) -> None:
+        if self.motion is None:
+            object.__setattr__(self, "motion", regular_motion(self.excitation, self.ship_points,
+                                                              self.slew))
+
     def base_rows(self, i0: int, h: float, n: int, out: np.ndarray | None = None) -> np.ndarray:
         """Base motion at times ``(i0 + i) h``, ``i < n`` [s], in the row layout.
 
@@ -86,12 +124,8 @@ class Problem:
         """
         width = base_width(self.ship_points.shape[0] - 1)
         out = np.empty((n, width)) if out is None else out[:n]
-        harmonic = getattr(self.excitation, "harmonic", None)
-        spec = harmonic() if harmonic is not None else None
-        if spec is not None:
-            amp, omega, phase = spec
-            core_base.fill_rows_regular(float(i0), float(h), amp, omega, phase,
-                                        self.ship_points, self.slew, out)
+        if self.motion.size:
+            core_base.fill_rows_regular(float(i0), float(h), self.motion, out)
         else:
             self._fill(self.excitation.sample((i0 + np.arange(n)) * h), out)
         return out
@@ -113,7 +147,7 @@ class Problem:
         dy = np.empty_like(y)
         sample = np.empty((self.n_rows, 1))
         self.law.kernel(y, self.base_rows_at(np.array([float(t)])), 0.0, 0, 0, 1, True, 0,
-                        self.model, self.lines, self.lp, sample, dy)
+                        self.model, self.lines, self.lp, sample, dy, NO_MOTION)
         return dy, sample[:, 0]
 
     def _fill(self, motion: Any, out: np.ndarray) -> None:

@@ -1,11 +1,13 @@
 """Fixed-step classical Runge-Kutta (RK4) with the law's compiled loop.
 
-The base motion is computed once per chunk of at most :data:`CHUNK_STEPS` steps on the
-half-step grid (the three times an RK4 step reads), so the compiled loop never calls back into
-Python and its memory is bounded whatever the step. The step must divide the output interval.
-The default is the largest step <= :data:`DEFAULT_MAX_DT` dividing it that the law allows
-(:meth:`~cditm.laws.base.TensionLaw.max_step`); no step below :data:`MIN_DT` is taken: a law that
-needs one is refused with the reason.
+The base motion is needed on the half-step grid (the three times an RK4 step reads), in blocks
+of at most :data:`CHUNK_STEPS` steps, so the compiled loop never calls back into Python and its
+memory is bounded whatever the step. Regular roll and pitch (and a fixed base) the compiled
+loop computes itself, block by block, for up to :data:`FUSED_CHUNK_STEPS` steps per call (one
+call for a default run); any other ship motion is sampled here, one block per call. The step
+must divide the output interval. The default is the largest step <= :data:`DEFAULT_MAX_DT`
+dividing it that the law allows (:meth:`~cditm.laws.base.TensionLaw.max_step`); no step below
+:data:`MIN_DT` is taken: a law that needs one is refused with the reason.
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ from cditm.solvers.problem import Problem, Trajectory, stop_message
 # 42 doubles each for three taglines) stays in the L2 cache between being written and read
 # (measured: 512 steps run the default case 1.5x faster than 8192).
 CHUNK_STEPS = 512
+# Steps per call when the loop computes the base motion itself: long enough that a default run
+# is one call, short enough that Ctrl-C is answered within a fraction of a second.
+FUSED_CHUNK_STEPS = 65536
 DEFAULT_MAX_DT = 0.01  # [s]
 MIN_DT = 1e-6  # [s] the smallest step taken
 MAX_STEPS = 2_000_000_000  # steps per run
@@ -92,15 +97,18 @@ def solve_rk4(problem: Problem, dt: float | None = None, sink: Any = None) -> Tr
     dy_last = np.empty_like(y)
     kernel = problem.law.kernel
     k, status = 0, STATUS_OK
+    motion = problem.motion
+    fused = motion.size > 0
+    chunk = FUSED_CHUNK_STEPS if fused else CHUNK_STEPS
     buffer = np.empty((2 * min(CHUNK_STEPS, total) + 1, base_width(problem.lines.shape[0])))
     while k < total:
-        m = min(CHUNK_STEPS, total - k)
+        m = min(chunk, total - k)
         final = k + m == total
         j0 = -(-k // stride)  # first sample of this chunk
         block, j_base = sink.block(j0, m // stride + 2)
-        base = problem.base_rows(2 * k, 0.5 * dt, 2 * m + 1, buffer)
+        base = buffer if fused else problem.base_rows(2 * k, 0.5 * dt, 2 * m + 1, buffer)
         status, done = kernel(y, base, dt, k, m, stride, final, j_base, problem.model,
-                              problem.lines, problem.lp, block, dy_last)
+                              problem.lines, problem.lp, block, dy_last, motion)
         end = (k + m + (stride if final else 0) - 1) // stride + 1  # past the last sample
         k += done
         if status != STATUS_OK:

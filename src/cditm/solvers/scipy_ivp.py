@@ -19,7 +19,7 @@ from cditm.core.layout import (
     STATUS_PSI_O_LIMIT,
 )
 from cditm.errors import ConfigError
-from cditm.solvers.problem import Problem, Trajectory, stop_message
+from cditm.solvers.problem import NO_MOTION, Problem, Trajectory, stop_message
 
 SCIPY_METHODS = ("RK45", "DOP853", "Radau", "LSODA")
 
@@ -67,7 +67,7 @@ def solve_scipy(
     dy = np.empty(problem.y0.size)
     for j in range(n_keep):
         kernel(np.ascontiguousarray(states[j]), base[j:j + 1], 0.0, j, 0, 1, True, 0, *args,
-               out, dy)
+               out, dy, NO_MOTION)
     if sol.status == 1:
         hit = 0 if sol.t_events[0].size else 1
         status = (STATUS_PSI_O_LIMIT, STATUS_PSI_I_LIMIT)[hit]
