@@ -196,3 +196,53 @@ def test_a_swing_over_the_top_stops_at_the_in_plane_limit_instead_of_wrapping():
     assert np.ptp(r["psi_i"]) < 180.0  # no wrapped angle in what was kept
     assert main(["simulate", "--law", "none", "--set", "theta1y_amp=45", "--set", "period=1",
                  "--t-end", "5"]) == 3
+
+
+@dataclasses.dataclass(frozen=True)
+class _SampledOnly:
+    """The same ship motion without ``harmonic()``: the solver samples it into base rows."""
+
+    motion: cditm.RegularMotion
+
+    @property
+    def period(self) -> float:
+        return self.motion.period
+
+    def sample(self, t: np.ndarray):
+        return self.motion.sample(t)
+
+    def describe(self) -> dict:
+        return self.motion.describe()
+
+
+@pytest.mark.parametrize("law", ["damping", "winch-tracking", "lqr-inertial"])
+def test_motion_computed_in_the_loop_equals_the_sampled_rows(law):
+    """Regular motion made inside the compiled loop gives the trajectory of the same motion
+    sampled outside it (row for row equal to 1e-14, test_kinematics), across the loop's block
+    boundaries: a run of 1,200 steps of 5 ms."""
+    from cditm.solvers import rk4
+
+    c = Config(theta1x_amp=3.0, theta1y_amp=6.0, theta2z=20.0, period=5.0)
+    exc = cditm.RegularMotion(math.radians(3.0), math.radians(6.0), 5.0, 0.4, -0.7)
+    fused = cditm.simulate(c, law=law, excitation=exc, t_end=6.0, dt=0.005)
+    sampled = cditm.simulate(c, law=law, excitation=_SampledOnly(exc), t_end=6.0, dt=0.005)
+    assert 6.0 / 0.005 > 2 * rk4.CHUNK_STEPS
+    assert fused.status == sampled.status == 0
+    assert set(fused.data) == set(sampled.data)
+    np.testing.assert_allclose(fused.states, sampled.states, rtol=0, atol=1e-10)
+    for name in fused.data:
+        np.testing.assert_allclose(fused[name], sampled[name], rtol=1e-10, atol=1e-9,
+                                   err_msg=name)
+
+
+def test_a_division_by_zero_in_a_kernel_stops_the_run_instead_of_raising():
+    """The kernels use NumPy's error model: a zero hoist length divides to inf, and the run
+    stops as non-finite (with a message) instead of raising ZeroDivisionError."""
+    c = Config()
+    problem, _, _ = build_problem(c, make_law("damping", c), cditm.RegularMotion.from_config(c),
+                                  1.0, 0.01)
+    model = problem.model.copy()
+    model[layout.M_L] = 0.0
+    traj = solve_rk4(dataclasses.replace(problem, model=model))
+    assert traj.status == layout.STATUS_NONFINITE
+    assert "non-finite" in traj.message
