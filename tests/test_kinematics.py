@@ -206,13 +206,19 @@ def test_compiled_base_rows_equal_the_numpy_kinematics():
     np.testing.assert_array_equal(rows[:, L.B_ORIGIN:L.B_ORIGIN + 3], motion.position)
 
 
-def test_fused_regular_rows_equal_the_sampled_path():
+@pytest.mark.parametrize("pitch, roll, phases", [
+    (4.0, -6.0, (0.3, -1.1)),  # both axes, own phases
+    (4.0, -6.0, (0.7, 0.7)),  # in phase: one sine for both
+    (0.0, 6.0, (0.0, 0.0)),  # roll alone: no trigonometry for pitch
+    (5.0, 0.0, (0.2, 0.0)),  # pitch alone
+])
+def test_fused_regular_rows_equal_the_sampled_path(pitch, roll, phases):
     """The fused regular-motion pass gives the rows of sampling RegularMotion, then packing."""
     from cditm.core.base import fill_rows_regular
     from cditm.core.layout import base_width
 
     geo = crane_geometry(Config(theta2z=25.0, Lx=0.2, beta1=30.0))
-    exc = RegularMotion(math.radians(4.0), math.radians(-6.0), 5.5, 0.3, -1.1)
+    exc = RegularMotion(math.radians(pitch), math.radians(roll), 5.5, *phases)
     h = 0.004
     t = (10 + np.arange(501)) * h
     ref = _compiled_rows(geo, exc.sample(t))

@@ -140,16 +140,29 @@ def regular_row(out, n, t, motion):  # pragma: no cover - compiled
     fewer operations).
     """
     omega = motion[G_OMEGA]
-    sa, ca = math.sin(omega * t + motion[G_PHASE]), math.cos(omega * t + motion[G_PHASE])
-    sb = math.sin(omega * t + motion[G_PHASE + 1])
-    cb = math.cos(omega * t + motion[G_PHASE + 1])
     amp_a, amp_b = motion[G_AMP], motion[G_AMP + 1]
+    phase_a, phase_b = motion[G_PHASE], motion[G_PHASE + 1]
+    # no trigonometry for an axis at rest (its angle is exactly 0: cos 1, sin 0), and pitch
+    # and roll in phase share theirs: the values are those of the full expressions
+    sa, ca = 0.0, 1.0
+    if amp_a != 0.0:
+        sa, ca = math.sin(omega * t + phase_a), math.cos(omega * t + phase_a)
+    sb, cb = 0.0, 1.0
+    if amp_b != 0.0:
+        if amp_a != 0.0 and phase_b == phase_a:
+            sb, cb = sa, ca
+        else:
+            sb, cb = math.sin(omega * t + phase_b), math.cos(omega * t + phase_b)
     a = amp_a * sa
     da, dda = amp_a * omega * ca, -amp_a * omega * omega * sa
     b = amp_b * sb
     db, ddb = amp_b * omega * cb, -amp_b * omega * omega * sb
-    c1, s1 = math.cos(a), math.sin(a)
-    c2, s2 = math.cos(b), math.sin(b)
+    c1, s1 = 1.0, 0.0
+    if amp_a != 0.0:
+        c1, s1 = math.cos(a), math.sin(a)
+    c2, s2 = 1.0, 0.0
+    if amp_b != 0.0:
+        c2, s2 = math.cos(b), math.sin(b)
     m = ((c2, s2 * s1, s2 * c1), (0.0, c1, -s1), (-s2, c2 * s1, c2 * c1))
     ma = ((0.0, s2 * c1, -s2 * s1), (0.0, -s1, -c1), (0.0, c2 * c1, -c2 * s1))
     mb = ((-s2, c2 * s1, c2 * c1), (0.0, 0.0, 0.0), (-c2, -s2 * s1, -s2 * c1))
