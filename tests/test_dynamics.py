@@ -246,3 +246,32 @@ def test_a_division_by_zero_in_a_kernel_stops_the_run_instead_of_raising():
     traj = solve_rk4(dataclasses.replace(problem, model=model))
     assert traj.status == layout.STATUS_NONFINITE
     assert "non-finite" in traj.message
+
+
+def test_ship_yaw_and_translation_appear_in_the_result_only_when_they_move():
+    """Regular roll has no yaw, sway, surge or heave: those outputs are left out; a motion
+    with heave (sampled) gives exactly the moving ones (they are adjacent output rows)."""
+    from cditm.core.layout import CORE_NAMES
+    from cditm.results import OPTIONAL
+
+    first = CORE_NAMES.index(OPTIONAL[0])
+    assert CORE_NAMES[first:first + len(OPTIONAL)] == OPTIONAL
+    assert not set(OPTIONAL) & set(cditm.simulate(t_end=1.0).data)
+
+    @dataclasses.dataclass(frozen=True)
+    class Heave:
+        period = None
+
+        def sample(self, t):
+            m = cditm.ShipMotion.zeros(t)
+            m.position[:, 2] = 0.1 * np.sin(t)
+            m.velocity[:, 2] = 0.1 * np.cos(t)
+            m.acceleration[:, 2] = -0.1 * np.sin(t)
+            return m
+
+        def describe(self):
+            return {"excitation": "heave", "label": "heave"}
+
+    r = cditm.simulate(t_end=1.0, excitation=Heave())
+    assert set(OPTIONAL) & set(r.data) == {"heave"}
+    np.testing.assert_allclose(r["heave"], 0.1 * np.sin(r.t), atol=1e-15)

@@ -282,7 +282,10 @@ def assemble_result(run: PreparedRun, traj: Trajectory, solver: dict[str, Any],
     n = geo.n_lines
     out = traj.out
     rows = {name: out[row] for name, row in problem.output_rows.items()}
-    data = {name: v for name, v in rows.items() if name not in OPTIONAL or np.any(v)}
+    # the optional rows (yaw, then the origin's motion) are adjacent: one reduction for all
+    first = problem.output_rows[OPTIONAL[0]]
+    moving = dict(zip(OPTIONAL, out[first:first + len(OPTIONAL)].any(axis=1), strict=True))
+    data = {name: v for name, v in rows.items() if moving.get(name, True)}
     labels = ("psi_i", "psi_o", "dpsi_i", "dpsi_o",
               *(name for name, _ in law.state_names(geo.names)))
     window = (run.window[0], min(run.window[1], float(traj.t[-1])))

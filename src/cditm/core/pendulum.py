@@ -91,6 +91,16 @@ def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # 
     Works for complex ``y``, ``base``, ``dy``, ``obs`` as well (the complex-step derivatives of
     the linearisation): only NumPy functions and comparisons of real parts.
     """
+    evaluate_into(tension, derivatives, y, base, row, model, lines, lp, dy, obs, True)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def evaluate_into(tension, derivatives, y, base, row, model, lines, lp, dy, obs, observe
+                  ):  # pragma: no cover - compiled
+    """:func:`evaluate`; with ``observe`` false the hoist tension and the payload position,
+    which only an output sample needs, are not computed (the tagline observations, which a
+    law's states may read, always are). The RK4 loop passes a constant for the evaluations
+    that never give a sample, so the compiled loop has no branch there."""
     length = model[M_L]
     mass = model[M_M]
     grav = model[M_G]
@@ -129,9 +139,10 @@ def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # 
         fsx += lever * nx
         fsy += lever * ny
         fsz += lever * nz
-        ftx += t * nx
-        fty += t * ny
-        ftz += t * nz
+        if observe:
+            ftx += t * nx
+            fty += t * ny
+            ftz += t * nz
         o = O_LINES + O_LINE_W * k
         obs[o + O_T] = t
         obs[o + O_DEMAND] = demand
@@ -147,15 +158,16 @@ def evaluate(tension, derivatives, y, base, row, model, lines, lp, dy, obs):  # 
     dy[1] = wo
     dy[2] = a_i / (length * co) + 2.0 * (so / co) * wo * wi
     dy[3] = a_o / length - so * co * wi * wi
-    hx = ftx / mass - ddx
-    hy = fty / mass - ddy
-    hz = ftz / mass - ddz - grav
-    obs[O_HOIST] = mass * (ux * hx + uy * hy + uz * hz) + mass * length * (
-        co * co * wi * wi + wo * wo
-    )
-    obs[O_P] = dx + length * ux
-    obs[O_P + 1] = dyy + length * uy
-    obs[O_P + 2] = dz + length * uz
+    if observe:
+        hx = ftx / mass - ddx
+        hy = fty / mass - ddy
+        hz = ftz / mass - ddz - grav
+        obs[O_HOIST] = mass * (ux * hx + uy * hy + uz * hz) + mass * length * (
+            co * co * wi * wi + wo * wo
+        )
+        obs[O_P] = dx + length * ux
+        obs[O_P + 1] = dyy + length * uy
+        obs[O_P + 2] = dz + length * uz
     derivatives(y, lines, lp, obs, dy, n_lines)
 
 

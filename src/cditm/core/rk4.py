@@ -32,7 +32,7 @@ from cditm.core.layout import (
     STATUS_PSI_I_LIMIT,
     STATUS_PSI_O_LIMIT,
 )
-from cditm.core.pendulum import evaluate, write_sample
+from cditm.core.pendulum import evaluate_into, write_sample
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -74,20 +74,24 @@ def chunk_body(tension, derivatives, outputs, y, base, h, k0, n_steps, stride, f
             i = i0 + ii
             r = 2 * ii
             k = k0 + i
-            evaluate(tension, derivatives, y, base, r, model, lines, lp, k1, obs)
-            if k % stride == 0:
+            sample = k % stride == 0
+            evaluate_into(tension, derivatives, y, base, r, model, lines, lp, k1, obs, sample)
+            if sample:
                 if not write_sample(outputs, y, base, r, model, lines, lp, obs, out,
                                     k // stride - j_base):
                     return STATUS_NONFINITE, i
             for q in range(n):
                 tmp[q] = y[q] + half * k1[q]
-            evaluate(tension, derivatives, tmp, base, r + 1, model, lines, lp, k2, obs)
+            evaluate_into(tension, derivatives, tmp, base, r + 1, model, lines, lp, k2, obs,
+                          False)
             for q in range(n):
                 tmp[q] = y[q] + half * k2[q]
-            evaluate(tension, derivatives, tmp, base, r + 1, model, lines, lp, k3, obs)
+            evaluate_into(tension, derivatives, tmp, base, r + 1, model, lines, lp, k3, obs,
+                          False)
             for q in range(n):
                 tmp[q] = y[q] + h * k3[q]
-            evaluate(tension, derivatives, tmp, base, r + 2, model, lines, lp, k4, obs)
+            evaluate_into(tension, derivatives, tmp, base, r + 2, model, lines, lp, k4, obs,
+                          False)
             finite = True
             for q in range(n):
                 y[q] += sixth * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
@@ -103,7 +107,8 @@ def chunk_body(tension, derivatives, outputs, y, base, h, k0, n_steps, stride, f
         if i0 >= n_steps:
             break
     if final:
-        evaluate(tension, derivatives, y, base, 2 * m, model, lines, lp, dy_last, obs)
+        evaluate_into(tension, derivatives, y, base, 2 * m, model, lines, lp, dy_last, obs,
+                      True)
         if not write_sample(outputs, y, base, 2 * m, model, lines, lp, obs, out,
                             (k0 + n_steps) // stride - j_base):
             return STATUS_NONFINITE, n_steps
