@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cditm import PARAMS, Config, ConfigError, StaticsError, load_toml, solve_statics
-from cditm.config import parse_assignment, parse_value
+from cditm.config import SPECS, parse_assignment, parse_value
 from cditm.settings import RunSettings, load_run_settings
 
 # Table 1 of the paper (lengths m, angles deg, mass kg, forces N, c N s/m, period s).
@@ -645,3 +645,30 @@ def test_taglines_lifting_the_payload_is_infeasible():
     msg = one_line(info.value)
     assert "lift" in msg and "hoist would have to push" in msg
     assert "m_P*g=245" in msg
+
+
+def test_statics_read_only_the_parameters_they_are_memoised_on():
+    """solve_statics is memoised on STATICS_PARAMS and the mechanism and computes a miss from
+    the configuration at hand: every other parameter, changed, must leave it unchanged."""
+    from cditm.statics import STATICS_PARAMS, _solve_statics
+
+    base = Config()
+    changes = {}
+    for name, spec in SPECS.items():
+        if name in STATICS_PARAMS or spec.default is None:
+            continue
+        value = float(spec.default)
+        step = 0.5 * abs(value) + 0.25
+        for candidate in (value + step, value - step, 0.5 * value):
+            if spec.contains(candidate) and candidate != value:
+                changes[name] = candidate
+                break
+    assert len(changes) > 20  # the ship, the laws, the winch, the initial swing ...
+    other = base.replace(**changes)
+    _solve_statics.cache_clear()
+    a = solve_statics(other)  # computed from `other`
+    _solve_statics.cache_clear()
+    b = solve_statics(base)
+    for field in ("F_s", "delta", "lengths", "rest_pose", "residual"):
+        np.testing.assert_array_equal(getattr(a, field), getattr(b, field), err_msg=field)
+    assert a.hoist_tension == b.hoist_tension

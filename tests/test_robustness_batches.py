@@ -152,16 +152,27 @@ def fake_figures(monkeypatch, draw):
         return SimpleNamespace(stats={"cases": 0})
 
     class Pool:
+        """The study figures are ``draw(folder)``; a later job (the linear study's, what it
+        takes') writes its file name's bytes to the path it was given."""
+
         drawing_s = 0.0
 
         def __init__(self, workers):
             self.folder = None
+            self.more = {}
 
         def submit(self, jobs):
-            self.folder = jobs["folder"]
+            if "folder" in jobs:
+                self.folder = jobs["folder"]
+            else:
+                self.more.update(jobs)
 
         def finish(self):
-            return draw(self.folder)
+            figures = draw(self.folder)
+            for key, (name, _kind, args, _kwargs) in self.more.items():
+                args[0].write_bytes(b"\x89PNG " + name.encode())
+                figures[key] = name
+            return figures
 
         def close(self):
             pass
@@ -200,14 +211,12 @@ def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypat
     from cditm.studies import linear_study  # its section: left out of this test
 
     monkeypatch.setattr(linear_study, "run_linear_study", lambda: None)
-    monkeypatch.setattr(linear_study, "write_figure",
-                        lambda linear, path: path.write_bytes(b"\x89PNG rao"))
+    monkeypatch.setattr(linear_study, "figure_job", lambda linear, path: ("fake", (path,), {}))
     monkeypatch.setattr(linear_study, "add_to_report", lambda md, linear, figure: md)
     from cditm.studies import what_it_takes  # likewise
 
     monkeypatch.setattr(what_it_takes, "run_study", lambda **kwargs: None)
-    monkeypatch.setattr(what_it_takes, "write_figure",
-                        lambda study, path: path.write_bytes(b"\x89PNG takes"))
+    monkeypatch.setattr(what_it_takes, "figure_job", lambda study, path: ("fake", (path,), {}))
     monkeypatch.setattr(what_it_takes, "add_to_report", lambda md, study, figure: md)
     (old_report / "report.md").chmod(0o600)
     _, info = report.write_paper_report(old_report)

@@ -26,7 +26,6 @@ import functools
 import itertools
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -290,14 +289,34 @@ def solve_statics(config: Config) -> Statics:
         If a tagline has no length or lies along the hoist, a derived pre-tension comes out
         <= 0, no rest pose exists, or the hoist would have to push.
     """
-    return _solve_statics(tuple(getattr(config, n) for n in STATICS_PARAMS), config.mechanism)
+    return _solve_statics(_StaticsKey(config))
+
+
+class _StaticsKey:
+    """The memo key of :func:`solve_statics`: the parameters it depends on and the mechanism.
+
+    It carries the configuration it came from, outside the key (not hashed, not compared),
+    for a miss to compute from: building a configuration of just these parameters would cost
+    its validation again (as much as the statics themselves). A test changes every other
+    parameter and requires the same statics.
+    """
+
+    __slots__ = ("config", "key")
+
+    def __init__(self, config: Config) -> None:
+        self.config = config
+        self.key = (tuple(getattr(config, n) for n in STATICS_PARAMS), config.mechanism)
+
+    def __hash__(self) -> int:
+        return hash(self.key)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, _StaticsKey) and self.key == other.key
 
 
 @functools.lru_cache(maxsize=256)
-def _solve_statics(values: tuple, mechanism: Any) -> Statics:
-    # a configuration holding just what the statics depend on (the rest at defaults)
-    statics = _statics(Config(**dict(zip(STATICS_PARAMS, values, strict=True)),
-                              mechanism=mechanism))
+def _solve_statics(key: _StaticsKey) -> Statics:
+    statics = _statics(key.config)
     for value in vars(statics).values():
         if isinstance(value, np.ndarray):
             value.flags.writeable = False

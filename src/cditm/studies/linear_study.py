@@ -177,10 +177,16 @@ def add_to_report(md: str, study: dict[str, Any], figure: str) -> str:
     return "\n".join(lines) + ("\n" if md.endswith("\n") else "")
 
 
+def figure_job(study: dict[str, Any], path: Any) -> tuple[str, tuple, dict]:
+    """The RAO figure as a job of :func:`cditm.studies.plotting.render`: kind, args, kwargs."""
+    return ("rao", (list(study["curves"].items()), path,
+                    "RAO per degree of roll: without CDITM, with CDITM at infinitesimal, 4 "
+                    "and 8 deg roll (Table 1, damping law)"), {"option": "figure"})
+
+
 def write_figure(study: dict[str, Any], path: Any) -> Any:
     """The RAO curves with and without CDITM (crane-frame and inertial in-plane swing)."""
-    from cditm.plotting_linear import plot_rao
+    from cditm.studies.plotting import FIGURES
 
-    return plot_rao(list(study["curves"].items()), path,
-                    "RAO per degree of roll: without CDITM, with CDITM at infinitesimal, 4 "
-                    "and 8 deg roll (Table 1, damping law)", option="figure")
+    kind, args, kwargs = figure_job(study, path)
+    return FIGURES[kind](*args, **kwargs)

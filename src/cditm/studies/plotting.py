@@ -34,6 +34,8 @@ from cditm.plotting import (
     save_figure,
     snap_zero,
 )
+from cditm.plotting_design import plot_fronts
+from cditm.plotting_linear import plot_rao
 
 SWING_LABELS = {name: quantity(name)[0] for name in ("psi_i", "psi_o")}
 DPI = 90  # the studies' figures: created and written at this resolution
@@ -552,7 +554,8 @@ def plot_validation(t_meas: np.ndarray, measured: np.ndarray, t_sim: np.ndarray,
 
 
 #: What :func:`render` can draw.
-FIGURES = {"sweep": plot_sweep, "comparison": plot_comparison}
+FIGURES = {"sweep": plot_sweep, "comparison": plot_comparison, "rao": plot_rao,
+           "fronts": plot_fronts}
 
 
 def render(kind: str, args: tuple[Any, ...], kwargs: dict[str, Any]) -> tuple[str, float]:

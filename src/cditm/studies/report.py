@@ -554,8 +554,9 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
     inside it first and are then moved into place, so an error or Ctrl-C (during the 359 runs
     or while writing) leaves an earlier report as it was.
 
-    The figures are drawn by ``workers`` processes (default: the cores) while the 76 % search
-    runs, as soon as the studies and comparisons they show are computed.
+    The figures are drawn by ``workers`` processes (default: the cores) while the 76 % search,
+    the linear analysis and the what-it-takes study run, each as soon as what it shows is
+    computed (with two or more, this process never loads matplotlib).
     """
     import os
 
@@ -576,13 +577,14 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
                                   first.studies, first.regular, first.sea, stage)))
             t_sim = time.perf_counter() - started
             linear = linear_study.run_linear_study()  # counted with the figures
-            linear_study.write_figure(linear, stage / "rao_with_vs_without.png")
+            pool.submit({"rao": ("rao_with_vs_without.png", *linear_study.figure_job(
+                linear, stage / "rao_with_vs_without.png"))})
             takes = what_it_takes.run_study(workers=workers, progress=progress)
-            what_it_takes.write_figure(takes, stage / "what_it_takes.png")
+            pool.submit({"what_it_takes": ("what_it_takes.png", *what_it_takes.figure_job(
+                takes, stage / "what_it_takes.png"))})
             figures = pool.finish()
         finally:
             pool.close()
-        info_figures = ["rao_with_vs_without.png", "what_it_takes.png"]
         t_fig = time.perf_counter() - started - t_sim
         timing = {"simulation_s": t_sim, "figures_s": t_fig,
                   "total_s": time.perf_counter() - started, "workers": workers,
@@ -595,7 +597,7 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
         write_text(stage / "report.md", md)
         write_text(stage / "report.html",
                    markdown_to_html(md, stage, TITLE))
-    info = {"out_dir": str(out_dir), "figures": sorted([*figures.values(), *info_figures]),
+    info = {"out_dir": str(out_dir), "figures": sorted(figures.values()),
             **timing,
             "report": [str(out_dir / "report.md"), str(out_dir / "report.html")]}
     return run, info

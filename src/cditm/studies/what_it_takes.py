@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from cditm.batch import Case, require_complete, simulate_many
+from cditm.batch import Case, run_batch
 from cditm.config import Config
 
 LAWS = ("damping", "velocity-crane", "velocity-inertial", "lqr-crane", "lqr-inertial")
@@ -94,12 +94,13 @@ def _front(points: list[dict[str, Any]]) -> list[dict[str, Any]]:
 def run_study(workers: int | None = None, progress: bool | None = None) -> dict[str, Any]:
     """Run the study (one batch) and evaluate it (JSON-ready but the fronts' lists)."""
     items = cases()
-    ds = simulate_many(items, t_end=T_END, window_start=WINDOW, workers=workers,
-                       progress=progress, keep_series=False)
-    require_complete(ds, "what it takes")
-    peak = np.maximum(np.abs(ds["psi_i_max"].values), np.abs(ds["psi_i_min"].values))
-    tmax = np.nanmax(np.stack([ds[f"T{k}_max"].values for k in (1, 2, 3)]), axis=0)
-    demand = ds["tension_demand_min"].values
+    batch = run_batch(items, t_end=T_END, window_start=WINDOW, workers=workers,
+                      progress=progress, keep_series=False)
+    batch.require_complete("what it takes")
+    m = batch.metrics
+    peak = np.maximum(np.abs(m["psi_i_max"]), np.abs(m["psi_i_min"]))
+    tmax = np.nanmax(np.stack([m[f"T{k}_max"] for k in (1, 2, 3)]), axis=0)
+    demand = m["tension_demand_min"]
     without = {c.labels["roll"]: peak[i] for i, c in enumerate(items)
                if c.labels["kind"] == "none"}
     points: dict[tuple[str, str, float], list[dict[str, Any]]] = {}
@@ -111,7 +112,7 @@ def run_study(workers: int | None = None, progress: bool | None = None) -> dict[
         p = {"law": lab["law"], "gain": lab["gain"], "budget": lab["budget"],
              "roll": lab["roll"], "reduction": float(1.0 - peak[i] / without[lab["roll"]]),
              "max_tension": float(tmax[i]), "no_slack": bool(demand[i] > 0.0),
-             "status": int(ds["status"].values[i])}
+             "status": int(batch.status[i])}
         if lab["kind"] == "front":
             points.setdefault((lab["geometry"], lab["law"], lab["roll"]), []).append(p)
         else:
@@ -120,7 +121,7 @@ def run_study(workers: int | None = None, progress: bool | None = None) -> dict[
     fronts = {key: _front(pts) for key, pts in points.items()}
     return {"fronts": fronts, "least": _least_effort(points), "winch": winch,
             "n_cases": len(items), "without_peak_deg": without,
-            "wall_time_s": float(ds.attrs["wall_time_s"])}
+            "wall_time_s": float(batch.info["wall_time_s"])}
 
 
 def _keep_best(entry: dict[str, Any], kind: str, p: dict[str, Any]) -> None:
@@ -201,10 +202,16 @@ def add_to_report(md: str, study: dict[str, Any], figure: str) -> str:
     return "\n".join(lines) + ("\n" if md.endswith("\n") else "")
 
 
+def figure_job(study: dict[str, Any], path: Any) -> tuple[str, tuple, dict]:
+    """The fronts' figure as a job of :func:`cditm.studies.plotting.render`."""
+    base = Config()
+    return ("fronts", (study["fronts"], list(GEOMETRIES), list(ROLLS), list(LAWS), THRESHOLD,
+                       path, f", pitch {base.theta1x_amp:g} deg, period {base.period:g} s"), {})
+
+
 def write_figure(study: dict[str, Any], path: Any) -> Any:
     """The fronts, one panel per roll and geometry."""
-    from cditm.plotting_design import plot_fronts
+    from cditm.studies.plotting import FIGURES
 
-    base = Config()
-    return plot_fronts(study["fronts"], list(GEOMETRIES), list(ROLLS), list(LAWS), THRESHOLD,
-                       path, f", pitch {base.theta1x_amp:g} deg, period {base.period:g} s")
+    kind, args, kwargs = figure_job(study, path)
+    return FIGURES[kind](*args, **kwargs)
