@@ -5,8 +5,10 @@ Prints a table (or JSON with ``--json``):
 - a 100-case sweep (10 roll amplitudes x 10 pre-tensions, damping law, 30 s each) with 1 and 2
   workers on the thread and process backends;
 - cases per second of a metrics-only batch (``keep_series=False``, threads, 2 workers) at 1,000
-  and 10,000 cases, the two sizes interleaved and the best of ``--repeat`` rounds taken, with
-  their ratio (1.0: cost linear in the number of cases);
+  and 10,000 cases, the two sizes interleaved, each timed over the same span (ten 1,000-case
+  batches in a row against one of 10,000) and the best of ``--repeat`` rounds taken, with
+  their ratio (1.0: cost linear in the number of cases); the best single 1,000-case batch
+  beside it;
 - peak memory (tracemalloc: Python and NumPy allocations) of a metrics-only batch of 1,000 and
   10,000 cases, beside the size of the Dataset it returns (what must grow with the cases);
 - with ``--dask``: 100 and 1,000 metrics-only cases on a Dask local cluster of 1 and 2
@@ -56,20 +58,34 @@ def _cases(n: int) -> list:
 
 
 def _scaling(sizes: tuple[int, int], repeat: int) -> list[dict]:
-    """Cases/s of a metrics-only thread batch at two sizes, interleaved, best of ``repeat``."""
+    """Cases/s of a metrics-only thread batch at two sizes, interleaved, best of ``repeat``.
+
+    Each round runs the small batch ``big / small`` times in a row and the big batch once, so
+    both sizes are timed over the same span: on a shared machine whose speed drifts over
+    seconds, one short batch would catch a fast moment that a ten times longer one averages
+    away. The small size's rate is over its repeats; the best single small batch is shown too.
+    """
+    small, big = sizes
     cases = {n: _cases(n) for n in sizes}
     best = dict.fromkeys(sizes, 0.0)
-    for _ in range(repeat):
-        for n in sizes:
-            t0 = time.perf_counter()
-            ds = simulate_many(cases[n], workers=2, keep_series=False, progress=False)
-            rate = n / (time.perf_counter() - t0)
-            assert int((ds["status"].values == 0).sum()) == n
-            best[n] = max(best[n], rate)
-    small = sizes[0]
-    rows = [{"what": f"metrics-only batch, threads x2, {n:,} cases", "value": best[n],
-             "unit": "case/s", "ratio": best[n] / best[small]} for n in sizes]
-    rows[-1]["what"] += f" (ratio to {small:,})"
+    single = 0.0
+    for r in range(repeat):
+        for n in sizes if r % 2 == 0 else sizes[::-1]:  # each size first in turn
+            times = []
+            for _ in range(big // n):
+                t0 = time.perf_counter()
+                ds = simulate_many(cases[n], workers=2, keep_series=False, progress=False)
+                times.append(time.perf_counter() - t0)
+                assert int((ds["status"].values == 0).sum()) == n
+            best[n] = max(best[n], n * len(times) / sum(times))
+            if n == small:
+                single = max(single, n / min(times))
+    rows = [{"what": f"metrics-only batch, threads x2, {small:,} cases ({big // small} in a row)",
+             "value": best[small], "unit": "case/s", "ratio": 1.0},
+            {"what": f"metrics-only batch, threads x2, {big:,} cases (ratio to {small:,})",
+             "value": best[big], "unit": "case/s", "ratio": best[big] / best[small]},
+            {"what": f"  the best single {small:,}-case batch", "value": single,
+             "unit": "case/s", "ratio": best[big] / single}]
     for n in sizes:
         peak, ds = _peak_mb(lambda n=n: simulate_many(cases[n], workers=2, keep_series=False,
                                                       progress=False))

@@ -314,9 +314,15 @@ class _StaticsKey:
         return isinstance(other, _StaticsKey) and self.key == other.key
 
 
-@functools.lru_cache(maxsize=256)
+# Distinct statics kept: a batch sweeping tensions or the hoist length over a few thousand
+# values reuses each across the other parameters (a statics is about 1.5 kB).
+STATICS_CACHE = 4096
+
+
+@functools.lru_cache(maxsize=STATICS_CACHE)
 def _solve_statics(key: _StaticsKey) -> Statics:
     statics = _statics(key.config)
+    key.config = None  # the cache keeps the key: not the configuration it was computed from
     for value in vars(statics).values():
         if isinstance(value, np.ndarray):
             value.flags.writeable = False
