@@ -275,3 +275,17 @@ def test_ship_yaw_and_translation_appear_in_the_result_only_when_they_move():
     r = cditm.simulate(t_end=1.0, excitation=Heave())
     assert set(OPTIONAL) & set(r.data) == {"heave"}
     np.testing.assert_allclose(r["heave"], 0.1 * np.sin(r.t), atol=1e-15)
+
+
+def test_a_problem_derives_its_motion_vector_from_its_excitation():
+    """The regular-motion vector follows the excitation (also after dataclasses.replace), and
+    a motion the loop cannot make itself (none: a record, a sea state) is sampled instead."""
+    c = Config()
+    problem, _, _ = build_problem(c, make_law("damping", c), cditm.RegularMotion.from_config(c),
+                                  1.0, 0.01)
+    assert problem.motion[layout.G_AMP + 1] == pytest.approx(math.radians(6.0))
+    moved = dataclasses.replace(problem, excitation=cditm.RegularMotion(0.0, 0.1, 4.0))
+    assert moved.motion[layout.G_AMP + 1] == 0.1
+    assert moved.motion[layout.G_OMEGA] == pytest.approx(2.0 * math.pi / 4.0)
+    sampled = dataclasses.replace(problem, excitation=_SampledOnly(problem.excitation))
+    assert sampled.motion.size == 0

@@ -36,7 +36,6 @@ from cditm.laws import TensionLaw, make_law
 from cditm.mechanism import Mechanism, load_mechanism
 from cditm.results import OPTIONAL, VARIABLES, SimulationResult, tension_names
 from cditm.solvers import SCIPY_METHODS, Problem, Trajectory, solve_rk4, solve_scipy
-from cditm.solvers.problem import regular_motion
 from cditm.statics import Statics, solve_statics
 
 METHODS = ("rk4", *SCIPY_METHODS)
@@ -114,8 +113,7 @@ def build_problem(
     common = dict(law=law, excitation=excitation, ship_points=ship_points, slew=slew,
                   model=model, lines=lines,
                   lp=np.ascontiguousarray(law.law_parameters(statics), dtype=float),
-                  t_end=t_end, sample_dt=sample_dt,
-                  motion=regular_motion(excitation, ship_points, slew))
+                  t_end=t_end, sample_dt=sample_dt)
     law_y0 = np.zeros(0)
     if law.n_states(n_lines):  # the law's states start from the lengths at t = 0
         base0 = Problem(**common, y0=swing, n_rows=0).base_rows(0, 0.0, 1)[0]

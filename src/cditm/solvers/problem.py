@@ -38,6 +38,8 @@ def regular_motion(excitation: Excitation, ship_points: np.ndarray, slew: np.nda
     if spec is None:
         return NO_MOTION
     amp, omega, phase = spec
+    if len(amp) > 2 and amp[2] != 0.0:  # yaw: the loop's closed form has none
+        return NO_MOTION
     motion = np.empty(regular_width(ship_points.shape[0] - 1))
     motion[G_AMP:G_AMP + 2] = amp[:2]
     motion[G_OMEGA] = omega
@@ -79,7 +81,7 @@ class Problem:
     output_units : dict of str to (str, str)
         Unit and description of each named output variable.
     motion : ndarray
-        The regular-motion vector (:func:`regular_motion`; made when not given).
+        The regular-motion vector (:func:`regular_motion`), derived from the excitation.
     """
 
     law: Any
@@ -95,7 +97,7 @@ class Problem:
     n_rows: int
     output_rows: dict = field(default_factory=dict)
     output_units: dict = field(default_factory=dict)
-    motion: Any = None
+    motion: np.ndarray = field(init=False, repr=False, compare=False)
 
     @property
     def n_samples(self) -> int:
@@ -112,10 +114,9 @@ class Problem:
         """Output times [s]."""
         return np.arange(self.n_samples + 1) * self.sample_dt
 
-    def __post_init__(self) -> None:
-        if self.motion is None:
-            object.__setattr__(self, "motion", regular_motion(self.excitation, self.ship_points,
-                                                              self.slew))
+    def __post_init__(self) -> None:  # derived, so a replaced excitation cannot go stale
+        object.__setattr__(self, "motion", regular_motion(self.excitation, self.ship_points,
+                                                          self.slew))
 
     def base_rows(self, i0: int, h: float, n: int, out: np.ndarray | None = None) -> np.ndarray:
         """Base motion at times ``(i0 + i) h``, ``i < n`` [s], in the row layout.
