@@ -32,7 +32,8 @@ hoist, ``L_PD - attach`` [m], :data:`L_LEVER` its ratio to L_PD (1 at the payloa
 :data:`L_REST` the tagline length at rest [m].
 
 Scratch observations of one right-hand-side evaluation: the hoist tension and payload position,
-then per tagline (:data:`O_LINES` + :data:`O_LINE_W` k) the applied tension, the law's demand
+the cosines and sines of the swing angles (:data:`O_TRIG`, for the output sample), then per
+tagline (:data:`O_LINES` + :data:`O_LINE_W` k) the applied tension, the law's demand
 before clamping at zero, the length and its rate at Q, and :data:`N_LAW_SLOTS` slots a law may
 fill (e.g. the winch torque).
 
@@ -80,7 +81,8 @@ LINE_W = 5
 # scratch observations
 O_HOIST = 0
 O_P = 1  # payload position [m] (3)
-O_LINES = 4
+O_TRIG = 4  # cos psi_i, sin psi_i, cos psi_o, sin psi_o of the evaluated state (4)
+O_LINES = 8
 O_T, O_DEMAND, O_LENGTH, O_LDOT, O_LAW = 0, 1, 2, 3, 4  # offsets inside a tagline's block
 N_LAW_SLOTS = 4
 O_LINE_W = O_LAW + N_LAW_SLOTS

@@ -69,6 +69,7 @@ from cditm.core.layout import (
     O_LINES,
     O_P,
     O_T,
+    O_TRIG,
 )
 
 DEG = 180.0 / math.pi
@@ -168,6 +169,10 @@ def evaluate_into(tension, derivatives, y, base, row, model, lines, lp, dy, obs,
         obs[O_P] = dx + length * ux
         obs[O_P + 1] = dyy + length * uy
         obs[O_P + 2] = dz + length * uz
+        obs[O_TRIG] = ci
+        obs[O_TRIG + 1] = si
+        obs[O_TRIG + 2] = co
+        obs[O_TRIG + 3] = so
     derivatives(y, lines, lp, obs, dy, n_lines)
 
 
@@ -185,9 +190,8 @@ def write_sample(outputs, y, base, row, model, lines, lp, obs, out, j):  # pragm
     for q in range(n_state):
         out[q, j] = y[q]
     c = n_state
-    psi_i, psi_o = y[0], y[1]
-    co = math.cos(psi_o)
-    si, ci, so = math.sin(psi_i), math.cos(psi_i), math.sin(psi_o)
+    # the swing's cosines and sines, from the evaluation of this state
+    ci, si, co, so = obs[O_TRIG], obs[O_TRIG + 1], obs[O_TRIG + 2], obs[O_TRIG + 3]
     r0 = length * co * si  # P - D, inertial
     r1 = -length * so
     r2 = -length * co * ci
