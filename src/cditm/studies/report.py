@@ -554,9 +554,9 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
     inside it first and are then moved into place, so an error or Ctrl-C (during the 359 runs
     or while writing) leaves an earlier report as it was.
 
-    The figures are drawn by ``workers`` processes (default: the cores) while the 76 % search,
-    the linear analysis and the what-it-takes study run, each as soon as what it shows is
-    computed (with two or more, this process never loads matplotlib).
+    The figures are drawn by ``workers`` processes (default: the cores) while the linear
+    analysis, the what-it-takes study and the 76 % search run, each as soon as what it shows
+    is computed (with two or more, this process never loads matplotlib).
     """
     import os
 
@@ -571,20 +571,27 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
 
     with atomic_folder_files(out_dir) as stage:
         pool = FigurePool(workers)  # before any thread: it may fork
+        extra: dict[str, Any] = {}
+
+        def after_first_part(first: P.FirstPart) -> None:
+            pool.submit(figure_jobs(first.studies, first.regular, first.sea, stage))
+            # the linear section and what it takes before the 76 % search, which has no
+            # figure: their figures are drawn while it runs
+            extra["linear"] = linear_study.run_linear_study()
+            pool.submit({"rao": ("rao_with_vs_without.png", *linear_study.figure_job(
+                extra["linear"], stage / "rao_with_vs_without.png"))})
+            extra["takes"] = what_it_takes.run_study(workers=workers, progress=progress)
+            pool.submit({"what_it_takes": ("what_it_takes.png", *what_it_takes.figure_job(
+                extra["takes"], stage / "what_it_takes.png"))})
+
         try:
             run = P.run_paper(workers=workers, progress=progress, sea_factory=sea_factory,
-                              on_first_part=lambda first: pool.submit(figure_jobs(
-                                  first.studies, first.regular, first.sea, stage)))
+                              on_first_part=after_first_part)
             t_sim = time.perf_counter() - started
-            linear = linear_study.run_linear_study()  # counted with the figures
-            pool.submit({"rao": ("rao_with_vs_without.png", *linear_study.figure_job(
-                linear, stage / "rao_with_vs_without.png"))})
-            takes = what_it_takes.run_study(workers=workers, progress=progress)
-            pool.submit({"what_it_takes": ("what_it_takes.png", *what_it_takes.figure_job(
-                takes, stage / "what_it_takes.png"))})
             figures = pool.finish()
         finally:
             pool.close()
+        linear, takes = extra["linear"], extra["takes"]
         t_fig = time.perf_counter() - started - t_sim
         timing = {"simulation_s": t_sim, "figures_s": t_fig,
                   "total_s": time.perf_counter() - started, "workers": workers,
