@@ -13,17 +13,9 @@ from cditm.errors import ConfigError
 from cditm.excitation import RegularMotion
 from cditm.linear import describing, linearize
 from cditm.linear.rao import parse_periods, rao
+from cditm.metrics import steady_harmonic
 
 SWING = ["psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial"]
-
-
-def steady(t, y, period, n_periods=3):
-    """First harmonic (complex, a sin + b cos -> a + ib) and half range over the last periods."""
-    sel = t >= t[-1] - n_periods * period - 1e-9
-    w = 2 * math.pi / period
-    m = np.column_stack([np.sin(w * t[sel]), np.cos(w * t[sel]), np.ones(sel.sum())])
-    (a, b, _), *_ = np.linalg.lstsq(m, y[sel], rcond=None)
-    return complex(a, b), 0.5 * np.ptp(y[sel])
 
 
 def run(law, inp, amp_deg, period, t_end):
@@ -45,7 +37,7 @@ def test_linear_rao_equals_time_domain_steady_state_at_tiny_amplitude(inp):
         res = run("damping", inp, amp, period, max(100.0, 10 * period))
         for name in (*driven, "T2"):
             k = r.outputs.index(name)
-            first, half = steady(res.t, res[name], period)
+            first, half = steady_harmonic(res.t, res[name], period)
             assert abs(first) / amp == pytest.approx(r.amplitude[i, k], rel=1e-2), (name, period)
             assert half / amp == pytest.approx(r.amplitude[i, k], rel=1e-2), (name, period)
             lead = math.degrees(math.atan2(first.imag, first.real))
@@ -66,7 +58,7 @@ def test_equivalent_linearisation_matches_the_time_domain_at_roll(amp):
     r = rao(input="roll", periods=[period], amplitude_deg=amp, outputs=[*SWING[:3:2], "T1"])
     res = run("damping", "roll", amp, period, 90.0)
     for k, name in enumerate(r.outputs):
-        _, half = steady(res.t, res[name], period)
+        _, half = steady_harmonic(res.t, res[name], period)
         assert r.amplitude[0, k] * amp == pytest.approx(half, rel=0.05), name
     assert np.all(r.gains[0] < cditm.Config().c_damp + 1e-9)
 

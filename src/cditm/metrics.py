@@ -76,3 +76,18 @@ def mean_upcrossing_period(t: np.ndarray, x: np.ndarray) -> float:
     """Mean interval between upward crossings of the mean of ``x`` [s]; NaN with fewer than 2."""
     tc = upcrossing_times(t, x - np.mean(x)) if x.size else np.zeros(0)
     return float(np.mean(np.diff(tc))) if tc.size >= 2 else float("nan")
+
+
+def steady_harmonic(t: np.ndarray, x: np.ndarray, period: float, n_periods: int = 3
+                    ) -> tuple[complex, float]:
+    """First harmonic and half range of ``x`` over its last ``n_periods`` periods.
+
+    Least squares of ``x = a sin(w t) + b cos(w t) + c`` with ``w = 2 pi / period`` [rad/s]
+    over ``t >= t[-1] - n_periods period`` [s]; returns ``a + ib`` (``x``'s unit) and
+    ``(max - min) / 2`` there: the steady response of a run driven at ``period``.
+    """
+    sel = t >= t[-1] - n_periods * period - 1e-9
+    w = 2 * np.pi / period
+    m = np.column_stack([np.sin(w * t[sel]), np.cos(w * t[sel]), np.ones(sel.sum())])
+    (a, b, _), *_ = np.linalg.lstsq(m, x[sel], rcond=None)
+    return complex(a, b), 0.5 * float(np.ptp(x[sel]))

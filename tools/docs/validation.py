@@ -19,6 +19,7 @@ import numpy as np
 import cditm
 from cditm.config import Config
 from cditm.excitation import FixedBase, RegularMotion
+from cditm.metrics import steady_harmonic
 
 SWING = ("psi_i", "psi_o", "psi_i_inertial", "psi_o_inertial")
 
@@ -207,14 +208,6 @@ def stream_and_batch(tmp) -> list[Check]:
     ]
 
 
-def _steady(t, y, period, n_periods=3):
-    sel = t >= t[-1] - n_periods * period - 1e-9
-    w = 2 * math.pi / period
-    m = np.column_stack([np.sin(w * t[sel]), np.cos(w * t[sel]), np.ones(sel.sum())])
-    (a, b, _), *_ = np.linalg.lstsq(m, y[sel], rcond=None)
-    return complex(a, b), 0.5 * np.ptp(y[sel])
-
-
 @_timed
 def linear_vs_time_domain() -> list[Check]:
     """Linear RAO at tiny amplitude, and the equivalent linearisation at 1-8 deg, against RK4."""
@@ -232,7 +225,7 @@ def linear_vs_time_domain() -> list[Check]:
                                                      period=period))
         for name in ("psi_i", "psi_i_inertial", "T2"):
             k = r.outputs.index(name)
-            first, _ = _steady(res.t, res[name], period)
+            first, _ = steady_harmonic(res.t, res[name], period)
             worst = max(worst, abs(abs(first) / amp / r.amplitude[i, k] - 1))
     out = [Check("Linear RAO = time domain", "roll of 0.01 deg at periods 2, 6, 12 s, damping "
                  "law: first harmonic of the steady time-domain response (psi_i, "
@@ -244,7 +237,7 @@ def linear_vs_time_domain() -> list[Check]:
         eq = rao(input="roll", periods=[6.0], amplitude_deg=amp_deg, outputs=["psi_i"])
         res = cditm.simulate(law="damping", t_end=90.0, excitation=RegularMotion(
             pitch_amp=0.0, roll_amp=math.radians(amp_deg), period=6.0))
-        _, half = _steady(res.t, res["psi_i"], 6.0)
+        _, half = steady_harmonic(res.t, res["psi_i"], 6.0)
         rows.append(f"{amp_deg:g} deg: {100 * abs(eq.amplitude[0, 0] * amp_deg / half - 1):.1f} %")
     out.append(Check("Equivalent linearisation", "roll of 1, 4, 8 deg at 6 s: the harmonic "
                      "balance (7 odd harmonics) of the eq. 24 clip against the steady half "
