@@ -131,9 +131,7 @@ def _lengths_at(base0: np.ndarray, swing: np.ndarray, lines: np.ndarray, n_lines
     """Tagline lengths [m] at t = 0 from the base row and the initial swing."""
     from cditm.core.layout import B_D, B_LINE_W, B_LINES
 
-    co = math.cos(swing[1])
-    u = np.array([co * math.sin(swing[0]), -math.sin(swing[1]), -co * math.cos(swing[0])])
-    q = base0[B_D:B_D + 3] + lines[:, L_ARM, None] * u  # as swing_unit_vector
+    q = base0[B_D:B_D + 3] + lines[:, L_ARM, None] * swing_unit_vector(swing[0], swing[1])
     anchors = base0[B_LINES:B_LINES + B_LINE_W * n_lines].reshape(n_lines, B_LINE_W)[:, :3]
     d = anchors - q
     return np.sqrt(np.einsum("ij,ij->i", d, d))
