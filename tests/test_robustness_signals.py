@@ -82,3 +82,53 @@ def test_a_signalled_sweep_keeps_the_complete_one_it_would_replace(tmp_path, old
     if new:
         assert sig == signal.SIGINT and "left as they were" in proc.stderr
     assert no_temporary_files(tmp_path)
+
+
+def interrupt_inside_a_ctypes_callback(exc_type: type) -> None:
+    """What Ctrl-C does while numba loads its cache: the signal lands in llvmlite's callback."""
+    import ctypes
+
+    def body():
+        raise exc_type
+
+    ctypes.CFUNCTYPE(None)(body)()
+
+
+@pytest.mark.parametrize("exc_type", ["KeyboardInterrupt", "Terminated"])
+def test_an_interrupt_a_ctypes_callback_swallowed_is_raised_again(monkeypatch, capsys, exc_type):
+    import _cditm_console
+    from cditm.errors import Terminated
+
+    exc_type = {"KeyboardInterrupt": KeyboardInterrupt, "Terminated": Terminated}[exc_type]
+    monkeypatch.setattr(sys, "unraisablehook", _cditm_console.redeliver_interrupts)
+    started = time.monotonic()
+    with pytest.raises(exc_type):
+        interrupt_inside_a_ctypes_callback(exc_type)
+        while time.monotonic() - started < 5.0:  # Python code, where the interrupt can land
+            time.sleep(0.001)
+    assert time.monotonic() - started < 1.0
+    assert "Exception ignored" not in capsys.readouterr().err
+
+
+def test_other_unraisable_errors_still_reach_pythons_hook(monkeypatch, capsys):
+    import _cditm_console
+
+    monkeypatch.setattr(sys, "unraisablehook", _cditm_console.redeliver_interrupts)
+    interrupt_inside_a_ctypes_callback(ValueError)
+    time.sleep(3 * _cditm_console.REDELIVERY_DELAY)  # nothing is raised later either
+    assert "ValueError" in capsys.readouterr().err
+
+
+def test_ctrl_c_after_the_command_returned_keeps_its_exit_code(tmp_path):
+    # what a user's Ctrl-C does while Python tears down numba's compiled code after the run
+    script = ("import os, signal, sys, time, _cditm_console\n"
+              "sys.argv = ['cditm', 'simulate', '--t-end', '1']\n"
+              "code = _cditm_console.main()\n"
+              "os.kill(os.getpid(), signal.SIGINT)\n"
+              "time.sleep(0.2)\n"
+              "sys.exit(code)\n")
+    proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120,
+                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    assert proc.returncode == 0, proc.stderr
+    assert "status: finished" in proc.stdout
