@@ -62,6 +62,51 @@ def test_a_scheduler_that_cannot_be_reached_is_one_line(monkeypatch):
     assert "Timed out" in msg
 
 
+@pytest.mark.parametrize(("address", "text"), [
+    ("bogus", "not of the form [SCHEME://]HOST:PORT"),
+    ("tcp://host:0", "port 0 is out of range"),
+])
+def test_operability_refuses_a_bad_scheduler_address_too(capsys, tmp_path, address, text):
+    err = error_line(capsys, "operability", "--hs", "1,2", "--tp", "6", "--scheduler",
+                     address, "--out-dir", str(tmp_path / "op"))
+    assert text in err
+    assert not (tmp_path / "op").exists()
+
+
+def test_operability_that_cannot_reach_its_scheduler_leaves_no_store(capsys, tmp_path,
+                                                                     monkeypatch):
+    distributed = pytest.importorskip("distributed")
+
+    def unreachable(address, *args, **kwargs):
+        raise OSError(f"Timed out trying to connect to {address} after 10 s")
+
+    monkeypatch.setattr(distributed, "Client", unreachable)
+    err = error_line(capsys, "operability", "--hs", "1,2", "--tp", "6", "--scheduler",
+                     "tcp://127.0.0.1:1", "--out-dir", str(tmp_path / "op"))
+    assert "cannot connect to the Dask scheduler 'tcp://127.0.0.1:1'" in err
+    assert not (tmp_path / "op" / "store").exists()  # a rerun needs no --resume
+
+
+def test_no_scheduler_at_the_address_fails_within_the_timeout():
+    pytest.importorskip("distributed")
+    from cditm.batch import dask_session
+
+    started = time.perf_counter()
+    with pytest.raises(ConfigError) as info, dask_session(address="tcp://127.0.0.1:1",
+                                                          timeout=1.0):
+        pass
+    assert time.perf_counter() - started < 6.0  # Dask's own default waits 30 s
+    msg = str(info.value)
+    assert "\n" not in msg and msg.startswith("cannot connect to the Dask scheduler")
+
+
+def test_the_connection_timeout_must_be_positive():
+    from cditm.scheduler import connect_scheduler
+
+    with pytest.raises(ConfigError, match=r"timeout=0 s is out of range; allowed: > 0"):
+        connect_scheduler("tcp://127.0.0.1:1", timeout=0)
+
+
 # --------------------------------------------------------------------------- sweep size
 
 

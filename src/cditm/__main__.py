@@ -1,7 +1,7 @@
-"""``python -m cditm``: the ``cditm`` command."""
+"""``python -m cditm``: the ``cditm`` command, with the console script's handling of Ctrl-C."""
 
 import sys
 
-from cditm.cli import main
+from _cditm_console import main
 
 sys.exit(main())

@@ -63,6 +63,7 @@ from cditm.errors import CditmError, ConfigError, SimulationError
 from cditm.excitation import Excitation, RegularMotion
 from cditm.laws import law_names, make_law
 from cditm.results import SWING
+from cditm.scheduler import CONNECT_TIMEOUT_S, connect_scheduler
 from cditm.sea.sweep import SWEEPABLE as SEA_UNITS
 from cditm.simulate import simulate
 
@@ -492,7 +493,7 @@ def _start_local_cluster(workers: int, **options: Any) -> Any:
 
 @contextlib.contextmanager
 def dask_session(workers: int | None = None, address: str | None = None,
-                 **cluster_options: Any) -> Iterator[Any]:
+                 timeout: float = CONNECT_TIMEOUT_S, **cluster_options: Any) -> Iterator[Any]:
     """A Dask client for many batches: the cluster starts once, not at every call.
 
     Parameters
@@ -501,6 +502,9 @@ def dask_session(workers: int | None = None, address: str | None = None,
         Worker processes of the local cluster (default: the machine's cores).
     address : str, optional
         Connect to this scheduler instead of starting a local cluster.
+    timeout : float
+        How long to try to reach ``address`` [s]; then a one-line
+        :class:`~cditm.errors.ConfigError`.
     **cluster_options
         Passed on to ``distributed.LocalCluster``.
 
@@ -517,7 +521,7 @@ def dask_session(workers: int | None = None, address: str | None = None,
         cluster = _start_local_cluster(workers or os.cpu_count() or 1, **cluster_options)
         client = distributed.Client(cluster)
     else:
-        client = distributed.Client(address)
+        client = connect_scheduler(address, timeout)
     token = _SESSION.set(client)
     try:
         yield client
@@ -547,15 +551,7 @@ def _executor(backend: str, workers: int, client: Any) -> tuple[Executor, Any, i
         client = distributed.Client(owned)
         owned = _Closing(client, owned)
     elif isinstance(client, str):
-        from cditm.scheduler import check_scheduler_address
-
-        address = check_scheduler_address(client)
-        try:
-            client = owned = distributed.Client(address)
-        except Exception as exc:  # no scheduler there, refused, timed out, bad TLS...
-            first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
-            raise ConfigError(f"cannot connect to the Dask scheduler {address!r}: {first}"
-                              ) from None
+        client = owned = connect_scheduler(client)
     n = sum(client.nthreads().values()) or workers
     return client.get_executor(pure=False), owned, n
 

@@ -2,11 +2,14 @@
 
 :func:`check_scheduler_address` refuses a malformed address with one line before any work (and
 before :mod:`distributed` is imported), e.g. ``bogus`` (no port) or ``tcp://host:99999``.
+:func:`connect_scheduler` connects to one, giving up after :data:`CONNECT_TIMEOUT_S` with one
+line (Dask's own default waits 30 s).
 """
 
 from __future__ import annotations
 
 import re
+from typing import Any
 
 from cditm.errors import ConfigError
 
@@ -14,6 +17,7 @@ SCHEMES = ("tcp", "tls", "ucx", "ws", "wss")
 _HOST_PORT = re.compile(r"(?:(?P<scheme>[a-z]+)://)?(?P<host>\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+)"
                         r":(?P<port>\d{1,5})")
 EXAMPLE = "tcp://HOST:8786"
+CONNECT_TIMEOUT_S = 10.0  # [s] how long to try to reach a scheduler
 
 
 def check_scheduler_address(address: str) -> str:
@@ -35,3 +39,35 @@ def check_scheduler_address(address: str) -> str:
         raise ConfigError(f"scheduler address {address!r}: port {m['port']} is out of range; "
                           "allowed: 1-65535")
     return text
+
+
+def connect_scheduler(address: str, timeout: float = CONNECT_TIMEOUT_S) -> Any:
+    """A ``distributed.Client`` of the scheduler at ``address``.
+
+    Parameters
+    ----------
+    address : str
+        ``[SCHEME://]HOST:PORT`` (:func:`check_scheduler_address`).
+    timeout : float
+        How long to try to connect [s], > 0.
+
+    Raises
+    ------
+    ConfigError
+        One line: a malformed address, the ``dask`` extra missing, or no scheduler reached in
+        ``timeout`` (refused, timed out, bad TLS...), with the first line of Dask's reason.
+    """
+    address = check_scheduler_address(address)
+    if not (isinstance(timeout, (int, float)) and timeout > 0):
+        raise ConfigError(f"scheduler timeout={timeout!r} s is out of range; allowed: > 0")
+    try:
+        import distributed
+    except ImportError:
+        raise ConfigError("a Dask scheduler needs the dask extra: pip install 'cditm[dask]'"
+                          ) from None
+    try:
+        return distributed.Client(address, timeout=timeout)
+    except Exception as exc:  # no scheduler there, refused, timed out, bad TLS...
+        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        raise ConfigError(f"cannot connect to the Dask scheduler {address!r}: {first}"
+                          ) from None

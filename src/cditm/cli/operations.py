@@ -11,6 +11,7 @@ gives the reference period, alpha factor and forecast limit of one operation.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import sys
 from pathlib import Path
@@ -18,6 +19,7 @@ from typing import Any
 
 from cditm.cli.common import EXIT_INTERRUPTED, add_mechanism_option, command_help, print_json
 from cditm.errors import ConfigError, Terminated
+from cditm.scheduler import check_scheduler_address, connect_scheduler
 
 SEA_KEYS = ("spectrum", "gamma", "froude_scale", "rao", "components", "ramp")
 BACKENDS = ("threads", "processes", "dask")
@@ -205,14 +207,14 @@ def _client(args: argparse.Namespace, workers: int) -> tuple[str, Any, Any]:
     """Backend, Dask client (or None) and what to close."""
     if not args.scheduler and args.backend != "dask":
         return args.backend, None, None
+    if args.scheduler:
+        client = connect_scheduler(args.scheduler)
+        return "dask", client, client
     try:
         from distributed import Client, LocalCluster
     except ImportError:
-        raise ConfigError("--scheduler/--backend dask needs the dask extra: pip install "
-                          "'cditm[dask]'") from None
-    if args.scheduler:
-        client = Client(args.scheduler)
-        return "dask", client, client
+        raise ConfigError("--backend dask needs the dask extra: pip install 'cditm[dask]'"
+                          ) from None
     import logging
 
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
@@ -279,6 +281,8 @@ def _operability_inputs(args: argparse.Namespace) -> tuple[Any, ...]:
     for name, value in (("--workers", args.workers), ("--chunk", args.chunk)):
         if value is not None and value < 1:
             raise ConfigError(f"{name} {value} is out of range; allowed: an integer >= 1")
+    if args.scheduler is not None:
+        check_scheduler_address(args.scheduler)
     table = None
     if args.operation_hours is not None:
         from cditm.operations.weather import weather_window
@@ -310,11 +314,14 @@ def _run_into_store(args: argparse.Namespace, spec: Any, store_dir: Path
 
     spec_json = json.loads(json.dumps(spec.as_dict(), default=_jsonable))
     workers = args.workers or os.cpu_count() or 1
-    store = ResultStore.open(store_dir, spec_json, spec.digest(), resume=args.resume,
-                             argv=" ".join(sys.argv[1:]))
-    closer = None
-    try:
-        backend, client, closer = _client(args, workers)
+    # connect before the store is created: a scheduler that cannot be reached leaves nothing
+    backend, client, closer = _client(args, workers)
+    with contextlib.ExitStack() as done:
+        if closer is not None:
+            done.callback(closer.close)
+        store = ResultStore.open(store_dir, spec_json, spec.digest(), resume=args.resume,
+                                 argv=" ".join(sys.argv[1:]))
+        done.callback(store.close)
         try:
             reused, computed = run_cases(spec, store, backend=backend, workers=workers,
                                          client=client, chunk=args.chunk,
@@ -329,10 +336,6 @@ def _run_into_store(args: argparse.Namespace, spec: Any, store_dir: Path
                 raise
             return EXIT_INTERRUPTED
         records = store.records()
-    finally:
-        if closer is not None:
-            closer.close()
-        store.close()
     return reused, computed, records
 
 
