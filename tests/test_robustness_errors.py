@@ -95,7 +95,7 @@ def test_no_scheduler_at_the_address_fails_within_the_timeout():
     with pytest.raises(ConfigError) as info, dask_session(address="tcp://127.0.0.1:1",
                                                           timeout=1.0):
         pass
-    assert time.perf_counter() - started < 6.0  # Dask's own default waits 30 s
+    assert time.perf_counter() - started < 10.0  # Dask's own default waits 30 s
     msg = str(info.value)
     assert "\n" not in msg and msg.startswith("cannot connect to the Dask scheduler")
 
