@@ -205,3 +205,136 @@ def test_validate_against_a_run_that_stops_early_exits_3(capsys, tmp_path):
     _, err = capsys.readouterr()
     assert rc == 3, err
     assert err.startswith("cditm: warning: simulation stopped at t=") and err.count("\n") == 1
+
+
+# ------------------------------------------------- a fresh-clone trial's findings (issue 9)
+
+
+@pytest.mark.parametrize(("argv", "text"), [
+    (["paper", "--workers", "0"], "argument --workers: 0 is out of range; allowed: an integer"),
+    (["sweep", "F1s=30", "--workers", "-1"], "--workers: -1 is out of range"),
+    (["optimize", "--workers", "two"], "--workers: 'two' is not a whole number"),
+    (["operability", "--hs", "1", "--tp", "6", "--chunk", "0"], "--chunk: 0 is out of range"),
+])
+def test_worker_and_chunk_counts_are_whole_numbers_from_1(capsys, tmp_path, monkeypatch, argv,
+                                                          text):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    err = capsys.readouterr().err
+    assert info.value.code == 2 and text in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())  # `paper --workers 0` used to run and write ./report
+
+
+@pytest.mark.parametrize("t_end", ["1e300", "1e12"])
+def test_a_streamed_run_too_long_for_rk4_is_refused_before_its_file(capsys, tmp_path, t_end):
+    out = tmp_path / "big.nc"
+    err = error_line(capsys, "simulate", "--t-end", t_end, "--out", str(out))
+    assert "RK4 steps; allowed: at most 2e+09" in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_an_early_stop_prints_a_readable_swing(capsys):
+    rc = main(["simulate", "--t-end", "2", "--set", "L_PD=1e-300"])
+    err = capsys.readouterr().err
+    assert rc == 3
+    line = err.strip().splitlines()[-1]
+    assert "psi_i reached" in line and len(line) < 250, line  # not a 300-digit number
+
+
+@pytest.mark.parametrize(("option", "value", "text"), [
+    ("--hs", "1e300", "hs=1e+300 is out of range; allowed: [0.001, 30] m"),
+    ("--hs", "1e-300", "hs=1e-300 is out of range"),
+    ("--tp", "1e-300", "tp=1e-300 is out of range; allowed: [0.5, 60] s"),
+    ("--ramp", "1e300", "ramp=1e+300 is out of range; allowed: [0, 1e6] s"),
+    ("--froude-scale", "1e300", "froude_scale=1e+300 is out of range; allowed: [1, 1000]"),
+])
+def test_sea_values_have_physical_ranges(capsys, option, value, text):
+    sea = {"--hs": ["--tp", "6"], "--tp": ["--hs", "1"]}.get(option, ["--sea-state", "4"])
+    err = error_line(capsys, "simulate", "--t-end", "2", "--seed", "1", *sea, option, value)
+    assert text in err
+
+
+def test_the_api_sea_spec_has_the_same_ranges():
+    from cditm.sea.irregular import SeaSpec
+
+    with pytest.raises(ConfigError, match=r"hs=1e\+300 m is out of range"):
+        SeaSpec(hs=1e300, tp=6.0, seed=1)
+    with pytest.raises(ConfigError, match=r"froude_scale=2000.0 is out of range"):
+        SeaSpec(hs=1.0, tp=6.0, seed=1, froude_scale=2000.0)
+
+
+@pytest.mark.parametrize(("argv", "text"), [
+    (["--hs", "1e300", "--tp", "6"], "--hs: hs=1e+300 is out of range"),
+    (["--hs", "1", "--tp", "6", "--duration", "1e300"], "GiB of series; allowed: at most 2 GiB"),
+    (["--hs", "1", "--tp", "6", "--duration", "1e6"], "per case (shorten --duration)"),
+])
+def test_operability_checks_its_grid_before_any_case(capsys, tmp_path, argv, text):
+    out = tmp_path / "op"
+    err = error_line(capsys, "operability", "--froude-scale", "30", "--seeds", "1", *argv,
+                     "--out-dir", str(out))
+    assert text in err
+    assert not out.exists()
+
+
+def test_a_rao_amplitude_past_any_hull_is_refused(capsys, tmp_path):
+    from pathlib import Path
+
+    src = Path(__file__).parents[1] / "examples" / "rao_parametric.csv"
+    rows = [line.split(",") for line in src.read_text().splitlines()]
+    for row in rows:
+        if len(row) >= 5 and row[2] == "roll":
+            row[3] = "1e300"
+    bad = tmp_path / "rao.csv"
+    bad.write_text("\n".join(",".join(r) for r in rows) + "\n")
+    err = error_line(capsys, "simulate", "--t-end", "2", "--sea-state", "4", "--seed", "1",
+                     "--rao", str(bad))
+    assert "roll amplitude 1e+300 deg/m is out of range; allowed: [0, 1000] deg/m" in err
+
+
+def _sine_csv(path, header: str, amplitude: float, n: int = 61, dt: float = 0.05) -> None:
+    import math
+
+    rows = [header] + [f"{k * dt:.4f},{amplitude * math.sin(k * dt):.6g},"
+                       f"{3 * math.sin(k * dt):.6g}" for k in range(n)]
+    path.write_text("\n".join(rows) + "\n")
+
+
+@pytest.mark.parametrize(("amplitude", "text"), [
+    (1e300, "theta1x=4.99792e+298 deg is out of range; allowed: [-45, 45] deg"),
+    (100.0, "line 12: theta1x=47.9426 deg is out of range"),  # a record in the wrong unit
+])
+def test_a_motion_record_has_the_ranges_of_the_motion(capsys, tmp_path, amplitude, text):
+    rec = tmp_path / "m.csv"
+    _sine_csv(rec, "t,theta1x,theta1y", amplitude)
+    err = error_line(capsys, "simulate", "--t-end", "2", "--motion", str(rec))
+    assert text in err
+
+
+def test_a_measured_swing_over_the_top_is_refused(capsys, tmp_path):
+    rec = tmp_path / "v.csv"
+    _sine_csv(rec, "t,psi_i,psi_o", 1e300, n=1001, dt=0.01)
+    for command in (["validate"], ["calibrate", "--fit", "lag"]):
+        err = error_line(capsys, *command, "--measured", str(rec))
+        assert "psi_i=9.99983e+297 deg is out of range; allowed: [-90, 90] deg" in err
+
+
+@pytest.mark.parametrize("argv", [["rao", "--periods", "1e-300"],
+                                  ["modes", "--amplitude", "8", "--period", "1e-300"]])
+def test_periods_are_those_of_a_ship(capsys, argv):
+    err = error_line(capsys, *argv)
+    assert "period=1e-300 s is not allowed; allowed: [0.1, 3600] s" in err
+
+
+@pytest.mark.parametrize(("speed", "text"), [
+    ("1e-300", "--speed 1e-300 is out of range; allowed: [0.001, 1000]"),
+    ("0.002", "0.5 s apart at --speed 0.002 would show each for 250 s; allowed: at most 10 s"),
+])
+def test_animation_speeds_give_a_playable_file(capsys, tmp_path, speed, text):
+    run = tmp_path / "run.nc"
+    assert main(["simulate", "--t-end", "1", "--sample-dt", "0.5", "--out", str(run)]) == 0
+    capsys.readouterr()
+    rc = main(["animate", str(run), "--out", str(tmp_path / "a.gif"), "--speed", speed])
+    err = capsys.readouterr().err
+    assert rc == 2 and text in err, err
+    assert not (tmp_path / "a.gif").exists()

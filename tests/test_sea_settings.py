@@ -62,13 +62,16 @@ def test_relative_paths_resolve_against_the_toml_folder(tmp_path, monkeypatch):
 
 
 @pytest.mark.parametrize(("body", "text"), [
-    ("[sea]\nhs = -1\n", "[sea] hs=-1 is out of range; allowed: > 0 m"),
+    ("[sea]\nhs = -1\n", "[sea] hs=-1 is out of range; allowed: [0.001, 30] m"),
+    ("[sea]\nhs = 1e300\n", "[sea] hs=1e+300 is out of range; allowed: [0.001, 30] m"),
+    ("[sea]\ntp = 1e-300\n", "[sea] tp=1e-300 is out of range; allowed: [0.5, 60] s"),
+    ("[sea]\nramp = 1e300\n", "[sea] ramp=1e+300 is out of range; allowed: [0, 1e6] s"),
     ("[sea]\nsea_state = 11\n", "[sea] sea_state=11 is out of range; allowed: an integer 0-9"),
     ("[sea]\nseed = 1.5\n", "[sea] seed=1.5 is out of range; allowed: an integer >= 0"),
     ("[sea]\nspectrum = 'bretschneider'\n", "[sea] spectrum='bretschneider'"),
     ("[sea]\ngamma = 9\n", "[sea] gamma=9 is out of range; allowed: [1, 7]"),
     ("[sea]\nfroude_scale = 0.5\n", "[sea] froude_scale=0.5 is out of range"),
-    ("[sea]\nramp = -2\n", "[sea] ramp=-2 is out of range; allowed: >= 0 s"),
+    ("[sea]\nramp = -2\n", "[sea] ramp=-2 is out of range; allowed: [0, 1e6] s"),
     ("[sea]\ncomponents = 3\n", "[sea] components=3 is out of range"),
     ("[sea]\nheading = 'north'\n", "[sea] heading='north'"),
     ("[sea]\nhight = 3\n", "[sea] unknown setting 'hight'"),

@@ -35,7 +35,7 @@ from cditm.results import (
     tension_names,
 )
 from cditm.simulate import MEMORY_BUDGET, assemble_result, prepare, series_bytes, simulate
-from cditm.solvers.rk4 import solve_rk4
+from cditm.solvers.rk4 import plan_steps, solve_rk4
 
 BLOCK_SAMPLES = 65536  # samples buffered between writes (about 14 MB for three taglines)
 
@@ -156,6 +156,7 @@ def simulate_to_netcdf(
     path = check_output_path(path, (".nc",))
     run = prepare(config, law, t_end, excitation=excitation, mechanism=mechanism,
                   sample_dt=sample_dt, window_start=window_start)
+    dt, _ = plan_steps(run.problem, dt)  # a run too long for RK4 is refused before the file
     names, attrs = _variables(run)
     writer = StreamWriter(path, "t", ["t", *names],
                           [{"units": "s", "long_name": "time"}, *attrs],

@@ -67,9 +67,20 @@ def add_mechanism_option(p: argparse.ArgumentParser) -> None:
                         "[mechanism] section (overrides the config's)")
 
 
+def count(text: str) -> int:
+    """An ``argparse`` type: a whole number >= 1 (``--workers``, ``--chunk``)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is out of range; allowed: an integer >= 1")
+    return value
+
+
 def add_batch_options(p: argparse.ArgumentParser) -> None:
     """``--workers``, ``--scheduler`` and ``--progress`` of the batch commands."""
-    p.add_argument("--workers", type=int, metavar="N", help="parallel workers (default: cores)")
+    p.add_argument("--workers", type=count, metavar="N", help="parallel workers (default: cores)")
     p.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler address (runs there)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar (default: when stderr is a terminal)")

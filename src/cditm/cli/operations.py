@@ -17,7 +17,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cditm.cli.common import EXIT_INTERRUPTED, add_mechanism_option, command_help, print_json
+from cditm.cli.common import (
+    EXIT_INTERRUPTED,
+    add_mechanism_option,
+    command_help,
+    count,
+    print_json,
+)
 from cditm.errors import ConfigError, Terminated
 from cditm.scheduler import check_scheduler_address, connect_scheduler
 
@@ -89,9 +95,9 @@ def register(sub: Any) -> None:
                    help="continue the store's run: only the cases it lacks are run")
     r.add_argument("--backend", choices=BACKENDS, default="threads",
                    help="threads (default), processes, or dask (a local cluster)")
-    r.add_argument("--workers", type=int, metavar="N", help="parallel workers (default: cores)")
+    r.add_argument("--workers", type=count, metavar="N", help="parallel workers (default: cores)")
     r.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler address (runs there)")
-    r.add_argument("--chunk", type=int, metavar="N",
+    r.add_argument("--chunk", type=count, metavar="N",
                    help="cases per committed batch (default 2 per worker; 8 on processes/dask)")
     r.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar with ETA (default: when stderr is a terminal)")

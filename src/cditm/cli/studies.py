@@ -14,6 +14,7 @@ from cditm.cli.common import (
     add_config_options,
     add_mechanism_option,
     command_help,
+    count,
     input_files,
     load_config,
     print_json,
@@ -68,7 +69,7 @@ def register(sub: Any) -> None:
            "or failed run leaves an earlier report as it was.",
             interrupted="interrupted (Ctrl-C): no report is written; an earlier one is kept"))
     p.add_argument("--out", default="report", metavar="DIR", help="output folder (./report)")
-    p.add_argument("--workers", type=int, metavar="N", help="worker threads (default: cores)")
+    p.add_argument("--workers", type=count, metavar="N", help="worker threads (default: cores)")
     p.add_argument("--json", action="store_true", help="print the verdicts as JSON")
 
     p = sub.add_parser(

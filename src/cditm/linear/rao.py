@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from cditm.config import Config
+from cditm.config import SPECS, Config
 from cditm.errors import ConfigError
 from cditm.laws import TensionLaw
 from cditm.linear import describing
@@ -63,12 +63,14 @@ def parse_periods(text: str) -> np.ndarray:
 
 
 def check_periods(periods: Any) -> np.ndarray:
-    """``periods`` as a float array if every one is finite and > 0 [s]."""
+    """``periods`` as a float array if every one is in the range of the configuration's
+    ``period`` [s] (0.1-3600 s: a ship's motion, not a vibration)."""
+    lo, hi = SPECS["period"].lo, SPECS["period"].hi
     arr = np.atleast_1d(np.asarray(periods, dtype=float))
-    bad = arr[~(np.isfinite(arr) & (arr > 0))]
+    bad = arr[~((arr >= lo) & (arr <= hi))]
     if arr.size == 0 or bad.size:
         value = f"{bad[0]:g}" if bad.size else "(none)"
-        raise ConfigError(f"period={value} s is not allowed; allowed: finite periods > 0 s")
+        raise ConfigError(f"period={value} s is not allowed; allowed: [{lo:g}, {hi:g}] s")
     return arr
 
 

@@ -155,8 +155,13 @@ class OperabilitySpec:
     dt: float | None = None
 
     def __post_init__(self) -> None:
+        from cditm.sea.settings import check_value
+
         object.__setattr__(self, "hs", _values("hs", "m", self.hs, True))
         object.__setattr__(self, "tp", _values("tp", "s", self.tp, True))
+        for name in ("hs", "tp"):
+            for v in getattr(self, name):
+                check_value(name, v, f"--{name}")
         object.__setattr__(self, "headings", _values("headings", "deg", self.headings, False))
         for name, lo in (("seeds", 1), ("seed0", 0)):
             v = getattr(self, name)
@@ -171,6 +176,7 @@ class OperabilitySpec:
         object.__setattr__(self, "mechanisms", mechs)
         self._check_duration()
         self._check_sea()
+        self._check_run_size()
 
     def _check_duration(self) -> None:
         """A finite duration > 0, a whole multiple of ``sample_dt`` of at least 10 samples."""
@@ -184,6 +190,32 @@ class OperabilitySpec:
             raise ConfigError(f"--duration {self.duration:g} s is out of range; allowed: a "
                               f"whole multiple of sample_dt={self.sample_dt:g} s, at least 10 "
                               f"samples")
+
+    def _check_run_size(self) -> None:
+        """Every case fits in memory and in the solver's step limit (as ``cditm simulate``
+        checks one run), before any case starts: the first cell of each law and mechanism
+        is prepared with the configuration's regular motion, plus the four ship-motion rows
+        an irregular sea may add."""
+        from cditm.simulate import MEMORY_BUDGET, prepare
+        from cditm.solvers.rk4 import plan_steps
+
+        seen = set()
+        for cell in self.cells():
+            if cell.variant in seen:
+                continue
+            seen.add(cell.variant)
+            run = prepare(self.config_of(cell), cell.law, self.t_end,
+                          sample_dt=self.sample_dt, window_start=0.0)
+            need = (run.problem.n_rows + 4) * 8 * (run.problem.n_samples + 1)
+            if need > MEMORY_BUDGET:
+                raise ConfigError(
+                    f"--duration {self.duration:g} s: a case of {self.t_end:g} s at sample_dt="
+                    f"{self.sample_dt:g} s holds {need / 2**30:.3g} GiB of series; allowed: at "
+                    f"most {MEMORY_BUDGET / 2**30:g} GiB per case (shorten --duration)")
+            try:
+                plan_steps(run.problem, self.dt)
+            except ConfigError as exc:
+                raise ConfigError(f"--duration {self.duration:g} s: {exc}") from None
 
     def _check_sea(self) -> None:
         """Only the sea settings the grid does not set, and every sea state of the grid."""

@@ -46,6 +46,7 @@ cos/sin. One hour at 10 ms takes about 1.0 s with 1500 components (0.4 s with 20
 from __future__ import annotations
 
 import math
+import numbers
 import warnings
 from dataclasses import dataclass, field
 from typing import Any
@@ -63,6 +64,11 @@ ANCHOR = 256  # samples between exact re-evaluations of the phasors
 COARSE_PHASE = 0.4  # w_max * node step of the exact sums on fine grids (quintic in between)
 DEFAULT_COMPONENTS = 1500  # harmonic components (see the module docstring: autocorrelation)
 MAX_COMPONENTS = 20000
+# physical ranges of a sea state (the [sea] settings and options check the same)
+HS_RANGE = (1e-3, 30.0)  # [m] significant wave height (the largest measured is about 20 m)
+TP_RANGE = (0.5, 60.0)  # [s] peak period
+FROUDE_RANGE = (1.0, 1000.0)  # full-scale / model length
+RAMP_MAX = 1e6  # [s] start-up ramp at model scale
 RAMP_PERIODS = 2.0  # default ramp length in peak periods
 GRID_POINTS = 4000  # dense frequency grid of the bins and of the roll linearisation
 BAND_TAIL = 1e-4  # wave energy left out below and above the band
@@ -282,7 +288,12 @@ class SeaSpec:
             object.__setattr__(self, "tp", tp)
         if self.hs is None or self.tp is None:
             raise ConfigError("give a sea state (--sea-state) or both Hs (--hs) and Tp (--tp)")
-        spectra._check(float(self.hs), float(self.tp))
+        for name, value, (lo, hi), unit in (("hs", self.hs, HS_RANGE, "m"),
+                                             ("tp", self.tp, TP_RANGE, "s")):
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+                    or not lo <= value <= hi:
+                raise ConfigError(f"{name}={value!r} {unit} is out of range; allowed: "
+                                  f"[{lo:g}, {hi:g}] {unit}")
 
     def _check_gamma(self) -> None:
         if self.gamma is not None and self.spectrum == "pm":
@@ -294,17 +305,18 @@ class SeaSpec:
     def _check_discretisation(self) -> None:
         """Froude scale, number of components and ramp."""
         froude_time_factor(self.froude_scale)
-        if not self.froude_scale >= 1.0:
+        if not FROUDE_RANGE[0] <= self.froude_scale <= FROUDE_RANGE[1]:
             raise ConfigError(f"froude_scale={self.froude_scale!r} is out of range; allowed: "
-                              f">= 1 (full-scale length / model length)")
+                              f"[{FROUDE_RANGE[0]:g}, {FROUDE_RANGE[1]:g}] (full-scale length "
+                              f"/ model length)")
         n = self.n_components
         if isinstance(n, bool) or not isinstance(n, int) or not 8 <= n <= MAX_COMPONENTS:
             raise ConfigError(f"n_components={n!r} must be an integer in [8, {MAX_COMPONENTS}]")
         if self.ramp is not None and (isinstance(self.ramp, bool)
                                       or not isinstance(self.ramp, (int, float))
-                                      or not (math.isfinite(self.ramp) and self.ramp >= 0)):
-            raise ConfigError(f"ramp={self.ramp!r} s is out of range; allowed: >= 0 s "
-                              f"(0: no ramp)")
+                                      or not 0 <= self.ramp <= RAMP_MAX):
+            raise ConfigError(f"ramp={self.ramp!r} s is out of range; allowed: [0, "
+                              f"{RAMP_MAX:g}] s (0: no ramp)")
 
     @property
     def ramp_used(self) -> float:

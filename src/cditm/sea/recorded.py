@@ -15,6 +15,10 @@ surge      m       along y0, the ship's long axis (optional)
 heave      m       along z0, up (optional)
 =========  ======  ==========================================================
 
+Values are bounded (:data:`LIMITS`): roll and pitch within +-45 deg (the range of the
+configuration's motion amplitudes; a record in radians or with a 100-deg spike is refused with
+its line), yaw within +-360 deg, translations within +-1000 m.
+
 Velocities and accelerations come from Savitzky-Golay derivatives (local least-squares
 polynomials of order :data:`POLYORDER` over a moving window; Savitzky & Golay 1964, Schafer
 2011 "What is a Savitzky-Golay filter?", IEEE Signal Processing Magazine 28(4)), evaluated by
@@ -62,6 +66,10 @@ MIN_SAMPLES_PER_PERIOD = 20
 POLYORDER = 5  # Savitzky-Golay polynomial order (value and acceleration as order 4, rate as 6)
 WINDOW_PER_PERIOD = 1.0 / 6.0  # Savitzky-Golay window / mean zero-upcrossing period
 MIN_WINDOW = 9  # samples
+#: Largest |value| of each column [deg or m]: roll and pitch as the configuration's motion
+#: amplitudes (the swing model's range), yaw a full turn either way, translations 1 km.
+LIMITS = {"theta1x": 45.0, "theta1y": 45.0, "theta1z": 360.0, "sway": 1000.0,
+          "surge": 1000.0, "heave": 1000.0}
 
 
 def read_motion_csv(path: str | Path) -> tuple[np.ndarray, dict[str, np.ndarray], np.ndarray]:
@@ -248,6 +256,13 @@ class RecordedMotion:
             raise ConfigError(f"window={self.window!r} s must be finite and > 0")
         if t.size < MIN_WINDOW:
             raise ConfigError(f"{self.source}: {t.size} samples; need at least {MIN_WINDOW}")
+        for c, v in self.columns.items():
+            big = np.flatnonzero(~(np.abs(np.asarray(v, dtype=float)) <= LIMITS[c]))
+            if big.size:
+                unit = "deg" if c in ANGLE_COLUMNS else "m"
+                raise ConfigError(
+                    f"{self.source}: {self._where(int(big[0]))}: {c}={v[big[0]]:g} {unit} is out "
+                    f"of range; allowed: [-{LIMITS[c]:g}, {LIMITS[c]:g}] {unit}")
 
     def _check_sampling(self, t: np.ndarray) -> float:
         """Increasing, fine enough, no gap, evenly sampled; returns the median step [s]."""

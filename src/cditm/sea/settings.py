@@ -13,16 +13,16 @@ command-line options override them (:meth:`SeaSettings.updated`). Relative paths
 key            unit     meaning (allowed)
 =============  =======  =============================================================
 sea_state      -        WMO sea-state code (integer 0-9)
-hs             m        significant wave height (> 0, finite)
-tp             s        peak period (> 0, finite)
+hs             m        significant wave height ([0.001, 30])
+tp             s        peak period ([0.5, 60])
 gamma          -        JONSWAP peak enhancement ([1, 7]; default DNV-RP-C205 rule)
 spectrum       -        ``jonswap`` or ``pm``
 heading        deg      wave heading: 0 following, 90 beam, 180 head (finite)
 seed           -        seed of the random phases (integer >= 0)
 rao            -        RAO file: CSV table or Capytaine NetCDF (``.nc``)
-froude_scale   -        full-scale / model length ratio (>= 1)
+froude_scale   -        full-scale / model length ratio ([1, 1000])
 motion         -        recorded motion CSV (replaces the irregular sea)
-ramp           s        start-up ramp at model scale (>= 0; default 2 peak periods)
+ramp           s        start-up ramp at model scale ([0, 1e6]; default 2 peak periods)
 components     -        number of harmonic components (integer 8-20000)
 =============  =======  =============================================================
 """
@@ -38,21 +38,22 @@ from typing import Any
 
 from cditm.config import read_toml, unknown_name_message
 from cditm.errors import ConfigError
+from cditm.sea.irregular import FROUDE_RANGE, HS_RANGE, RAMP_MAX, TP_RANGE
 
 SPECTRA = ("jonswap", "pm")
 # name -> (kind, unit, allowed text)
 FIELDS: dict[str, tuple[str, str, str]] = {
     "sea_state": ("int", "", "an integer 0-9 (WMO code)"),
-    "hs": ("float", "m", "> 0 m"),
-    "tp": ("float", "s", "> 0 s"),
+    "hs": ("float", "m", "[0.001, 30] m"),
+    "tp": ("float", "s", "[0.5, 60] s"),
     "gamma": ("float", "", "[1, 7] (DNV-RP-C205 3.5.5.5)"),
     "spectrum": ("choice", "", "jonswap or pm"),
     "heading": ("float", "deg", "a finite angle in deg (0 following, 90 beam, 180 head)"),
     "seed": ("int", "", "an integer >= 0"),
     "rao": ("path", "", "a RAO file (.csv or Capytaine .nc)"),
-    "froude_scale": ("float", "", ">= 1 (full-scale length / model length)"),
+    "froude_scale": ("float", "", "[1, 1000] (full-scale length / model length)"),
     "motion": ("path", "", "a motion record CSV"),
-    "ramp": ("float", "s", ">= 0 s (0: no ramp)"),
+    "ramp": ("float", "s", "[0, 1e6] s (0: no ramp)"),
     "components": ("int", "", "an integer 8-20000"),
 }
 IRREGULAR = ("sea_state", "hs", "tp", "gamma", "spectrum", "heading", "seed", "rao",
@@ -82,8 +83,11 @@ def check_value(name: str, value: Any, label: str) -> Any:
 _BAD = object()  # what a check returns for a value out of range
 _INT_RANGES = {"sea_state": (0, 9), "seed": (0, None), "components": (8, 20000)}
 _FLOAT_RANGES: dict[str, Callable[[float], bool]] = {
-    "hs": lambda v: v > 0, "tp": lambda v: v > 0, "gamma": lambda v: 1.0 <= v <= 7.0,
-    "heading": lambda v: True, "froude_scale": lambda v: v >= 1.0, "ramp": lambda v: v >= 0.0}
+    "hs": lambda v: HS_RANGE[0] <= v <= HS_RANGE[1],
+    "tp": lambda v: TP_RANGE[0] <= v <= TP_RANGE[1],
+    "gamma": lambda v: 1.0 <= v <= 7.0, "heading": lambda v: True,
+    "froude_scale": lambda v: FROUDE_RANGE[0] <= v <= FROUDE_RANGE[1],
+    "ramp": lambda v: 0.0 <= v <= RAMP_MAX}
 
 
 def _check_path(name: str, value: Any) -> Any:

@@ -71,6 +71,9 @@ ROTATIONS = frozenset(("roll", "pitch", "yaw"))
 # where each degree of freedom goes in a ShipMotion: (array, column)
 DOF_SLOT = {"sway": ("position", 0), "surge": ("position", 1), "heave": ("position", 2),
             "pitch": ("angles", 0), "roll": ("angles", 1), "yaw": ("angles", 2)}
+#: Largest RAO amplitude accepted [m/m for translations, deg/m for rotations]: far above any
+#: hull's (a heave RAO is about 1 m/m, a roll RAO at resonance tens of deg/m), finite below it.
+MAX_RAO_AMPLITUDE = 1000.0
 RAO_COLUMNS = ("heading_deg", "omega_rad_s", "dof", "amplitude", "phase_deg")
 G = 9.80665  # standard gravity [m/s^2] for the deep-water dispersion relation
 
@@ -392,6 +395,16 @@ class RAOTable:
         return {"vessel": "rao_table", "rao_file": self.source}
 
 
+def _check_amplitudes(amp_si: np.ndarray, dof: str, where: str) -> None:
+    """One-line error for an amplitude above :data:`MAX_RAO_AMPLITUDE` (``amp_si`` in SI)."""
+    amp = np.degrees(amp_si) if dof in ROTATIONS else np.asarray(amp_si)
+    big = np.flatnonzero(~(amp <= MAX_RAO_AMPLITUDE))
+    if big.size:
+        unit = "deg/m" if dof in ROTATIONS else "m/m"
+        raise ConfigError(f"{where}: {dof} amplitude {amp[big[0]]:g} {unit} is out of range; "
+                          f"allowed: [0, {MAX_RAO_AMPLITUDE:g}] {unit}")
+
+
 def read_rao_csv(path: str | Path) -> RAOTable:
     """Read a RAO table CSV (module docstring); bad content raises a one-line ConfigError."""
     table = read_csv_table(path, "RAO", RAO_COLUMNS)
@@ -423,6 +436,7 @@ def read_rao_csv(path: str | Path) -> RAOTable:
         if key[1] in ROTATIONS:
             amp = np.radians(amp)
         phase = np.unwrap(np.radians([r[2] for r in items]))
+        _check_amplitudes(amp, key[1], f"{path}: heading {key[0]:g} deg")
         curves[key] = RAOCurve(w, amp, phase)
     return RAOTable(curves, source=path.name)
 
@@ -490,6 +504,7 @@ def read_rao_netcdf(path: str | Path) -> RAOTable:
         heading = round((-math.degrees(beta)) % 360.0, 9) % 360.0
         for k, (dof, sign) in enumerate(mapped):
             h = sign * np.conj(values[:, j, k])
+            _check_amplitudes(np.abs(h), dof, f"{path}: heading {heading:g} deg")
             curves[(heading, dof)] = RAOCurve(omega, np.abs(h), np.unwrap(np.angle(h)))
     return RAOTable(curves, source=path.name)
 

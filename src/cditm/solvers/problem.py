@@ -201,13 +201,13 @@ def stop_message(status: int, t_stop: float, state: np.ndarray, limits: tuple[fl
     if status == STATUS_PSI_O_LIMIT:
         return (
             f"stopped at t={t_stop:.4g} s: inertial out-of-plane swing psi_o reached "
-            f"{math.degrees(state[1]):.2f} deg, beyond the +-{math.degrees(limits[0]):g} deg "
+            f"{math.degrees(state[1]):.4g} deg, beyond the +-{math.degrees(limits[0]):g} deg "
             f"limit where the swing coordinates become singular"
         )
     if status == STATUS_PSI_I_LIMIT:
         return (
             f"stopped at t={t_stop:.4g} s: inertial in-plane swing psi_i reached "
-            f"{math.degrees(state[0]):.2f} deg, beyond the +-{math.degrees(limits[1]):g} deg "
+            f"{math.degrees(state[0]):.4g} deg, beyond the +-{math.degrees(limits[1]):g} deg "
             f"limit (the payload would swing over the top; the model holds for swings below it)"
         )
     return "finished"

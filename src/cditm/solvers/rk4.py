@@ -76,6 +76,20 @@ class MemorySink:
         """Samples ``j0 .. j0 + count - 1`` are final (nothing to do in memory)."""
 
 
+def plan_steps(problem: Problem, dt: float | None = None) -> tuple[float, int]:
+    """The step [s] (default: :func:`default_dt`) and steps per sample of ``problem``.
+
+    Raises a one-line :class:`~cditm.errors.ConfigError` for a run of more than
+    :data:`MAX_STEPS` steps, before anything is allocated or written.
+    """
+    dt, stride = check_dt(default_dt(problem) if dt is None else dt, problem.sample_dt)
+    total = problem.n_samples * stride
+    if total > MAX_STEPS:
+        raise ConfigError(f"t_end={problem.t_end:g} s at dt={dt:g} s is {total:.3g} RK4 steps; "
+                          f"allowed: at most {MAX_STEPS:.0e} (shorten t_end or raise dt)")
+    return dt, stride
+
+
 def solve_rk4(problem: Problem, dt: float | None = None, sink: Any = None) -> Trajectory:
     """Integrate ``problem`` with fixed step ``dt`` [s] (default: :func:`default_dt`).
 
@@ -85,12 +99,9 @@ def solve_rk4(problem: Problem, dt: float | None = None, sink: Any = None) -> Tr
     samples were kept.
     """
     sample_dt = problem.sample_dt
-    dt, stride = check_dt(default_dt(problem) if dt is None else dt, sample_dt)
+    dt, stride = plan_steps(problem, dt)
     n_out = problem.n_samples
     total = n_out * stride
-    if total > MAX_STEPS:
-        raise ConfigError(f"t_end={problem.t_end:g} s at dt={dt:g} s is {total:.3g} RK4 steps; "
-                          f"allowed: at most {MAX_STEPS:.0e} (shorten t_end or raise dt)")
     memory = sink is None
     sink = MemorySink(problem.n_rows, n_out + 1) if memory else sink
     y = problem.y0.astype(float).copy()

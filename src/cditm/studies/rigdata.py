@@ -16,12 +16,16 @@ from typing import Any
 
 import numpy as np
 
-from cditm.config import Config
+from cditm.config import FORCE_MAX, Config
 from cditm.errors import ConfigError
 from cditm.tables import read_csv_table
 
 REQUIRED = ("t", "psi_i")
 OPTIONAL = ("psi_o", "T1", "T2", "T3")
+#: Largest |value| of a measured column: a swing past 90 deg is over the top [deg]; a tension
+#: as the configuration's forces [N].
+LIMITS = {"psi_i": (90.0, "deg"), "psi_o": (90.0, "deg"), "T1": (FORCE_MAX, "N"),
+          "T2": (FORCE_MAX, "N"), "T3": (FORCE_MAX, "N")}
 
 SYNTHETIC_DEFAULTS = {"roll": 8.0, "delay": 0.25, "noise_deg": 0.3, "noise_N": 0.2,
                       "seed": 20240601, "t_end": 30.0, "sample_dt": 0.02, "law": "damping"}
@@ -36,6 +40,13 @@ def read_measured_csv(path: str | Path) -> dict[str, np.ndarray]:
         raise ConfigError(f"measurement file {path}: needs >= 4 rows, has {len(table.rows)}")
     data = np.array([[table.number(line, cells, h) for h in use] for line, cells in table])
     cols = {h: data[:, k] for k, h in enumerate(use)}
+    lines = [line for line, _ in table]
+    for name, (limit, unit) in LIMITS.items():
+        big = np.flatnonzero(~(np.abs(cols[name]) <= limit)) if name in cols else []
+        if len(big):
+            raise ConfigError(f"measurement file {path}: line {lines[big[0]]}: {name}="
+                              f"{cols[name][big[0]]:g} {unit} is out of range; allowed: "
+                              f"[-{limit:g}, {limit:g}] {unit}")
     if np.any(np.diff(cols["t"]) <= 0):
         raise ConfigError(f"measurement file {path}: times t must increase strictly")
     return cols

@@ -33,6 +33,7 @@ ANIMATION_FORMATS = (".gif", ".mp4", ".html", ".pvd")
 DEFAULT_FPS = 20.0
 MAX_FPS = 100.0
 MAX_FRAMES = 20000
+MIN_PLAYBACK_FPS = 0.1  # [1/s] a frame shown at most 10 s (a GIF frame lasts at most 655 s)
 MAX_SIDE = 4000  # [px]
 
 
@@ -65,11 +66,11 @@ class AnimationOptions:
 
     def __post_init__(self) -> None:
         view_of(self.view)
-        for name, hi in (("fps", MAX_FPS), ("speed", 1000.0)):
+        for name, lo, hi in (("fps", 1.0, MAX_FPS), ("speed", 1e-3, 1000.0)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
-                    or not (math.isfinite(value) and 0.0 < value <= hi):
-                raise ConfigError(f"--{name} {value!r}: allowed: (0, {hi:g}]")
+                    or not (math.isfinite(value) and lo <= value <= hi):
+                raise ConfigError(f"--{name} {value!r} is out of range; allowed: [{lo:g}, {hi:g}]")
         w, h = self.size
         if not (16 <= w <= MAX_SIDE and 16 <= h <= MAX_SIDE):
             raise ConfigError(f"--size {w}x{h}: allowed: 16 to {MAX_SIDE} px a side")
@@ -127,10 +128,15 @@ def frame_plan(t: np.ndarray, fps: float, speed: float) -> tuple[np.ndarray, flo
     dt = float(np.median(np.diff(t)))
     if dt > step * (1 + 1e-9):
         step, fps = dt, speed / dt
-    n = math.floor((t[-1] - t[0]) / step + 1e-9) + 1
-    if n > MAX_FRAMES:
-        raise ConfigError(f"the animation would have {n} frames; allowed: at most {MAX_FRAMES} "
-                          f"(raise --speed or lower --fps)")
+        if fps < MIN_PLAYBACK_FPS * (1 - 1e-9):
+            raise ConfigError(f"samples {dt:g} s apart at --speed {speed:g} would show each for "
+                              f"{1 / fps:.3g} s; allowed: at most {1 / MIN_PLAYBACK_FPS:g} s "
+                              f"(raise --speed)")
+    frames = (t[-1] - t[0]) / step + 1e-9 + 1  # before int(): a tiny speed gives ~1e300
+    if not frames < MAX_FRAMES + 1:
+        raise ConfigError(f"the animation would have {frames:.3g} frames; allowed: at most "
+                          f"{MAX_FRAMES} (raise --speed or lower --fps)")
+    n = math.floor(frames)
     targets = t[0] + np.arange(n) * step
     idx = np.clip(np.searchsorted(t, targets), 1, t.size - 1)
     nearer_left = (targets - t[idx - 1]) <= (t[idx] - targets)
