@@ -55,9 +55,11 @@ def no_simulation(monkeypatch):
         raise AssertionError("a simulation ran before the output paths were checked")
 
     import cditm.batch
+    import cditm.stream  # imported now: its own name for simulate is patched too, and restored
 
     monkeypatch.setattr(importlib.import_module("cditm.simulate"), "simulate", forbidden)
     monkeypatch.setattr(cditm.batch, "simulate", forbidden)
+    monkeypatch.setattr(cditm.stream, "simulate", forbidden)
 
 
 @pytest.fixture
@@ -333,3 +335,57 @@ def test_an_error_in_a_staged_folder_names_the_final_file(tmp_path):
             raise OSError(28, "No space left on device", str(tmp))
     assert info.value.filename == str(tmp_path / "report.html")
     assert list(tmp_path.iterdir()) == []
+
+
+# -------------------------------------- a run's files are one set (a fresh-clone trial found)
+
+
+@pytest.mark.parametrize("streamed", [False, True])
+@pytest.mark.parametrize("fault", [KeyboardInterrupt, OSError])
+def test_a_run_interrupted_while_its_files_are_written_keeps_the_earlier_set(
+        capsys, tmp_path, monkeypatch, streamed, fault):
+    import cditm.plotting
+    import cditm.stream
+
+    if streamed:  # the series go to the .nc while the run computes
+        real = cditm.stream.simulate_for_outputs
+        monkeypatch.setattr(cditm.stream, "simulate_for_outputs",
+                            lambda *a, **k: real(*a, memory_budget=10_000, **k))
+
+    def fails_late(result, path, *args, **kwargs):  # the last file of the set
+        raise fault("the figure could not be drawn")
+
+    monkeypatch.setattr(cditm.plotting, "plot_swing", fails_late)
+    (tmp_path / "sub").mkdir()
+    old = {tmp_path / "run.nc": b"old nc", tmp_path / "sub" / "copy.nc": b"old copy"}
+    for path, data in old.items():
+        path.write_bytes(data)
+    argv = ["simulate", "--t-end", "10", "--out", str(tmp_path / "run.nc"), "--out",
+            str(tmp_path / "sub" / "copy.nc"), "--plot", str(tmp_path / "p.png")]
+    assert main(argv) == (130 if fault is KeyboardInterrupt else 2)
+    capsys.readouterr()
+    for path, data in old.items():
+        assert path.read_bytes() == data, path  # run.nc used to be replaced already
+    assert not (tmp_path / "p.png").exists()
+    assert temps(tmp_path) == [] and temps(tmp_path / "sub") == []
+
+
+def test_a_streamed_run_records_its_own_name_not_the_staged_one(capsys, tmp_path,
+                                                                monkeypatch):
+    import json
+
+    import xarray as xr
+
+    import cditm.stream
+
+    real = cditm.stream.simulate_for_outputs
+    monkeypatch.setattr(cditm.stream, "simulate_for_outputs",
+                        lambda *a, **k: real(*a, memory_budget=10_000, **k))
+    out = tmp_path / "run.nc"
+    assert main(["simulate", "--t-end", "8", "--out", str(out), "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["solver"]["streamed"] == str(out)
+    with xr.open_dataset(out) as ds:
+        assert ds.sizes["t"] == 801
+        assert json.loads(ds.attrs["solver"])["streamed"] == str(out)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.nc"]

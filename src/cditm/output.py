@@ -234,6 +234,28 @@ def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
         shutil.rmtree(stage, ignore_errors=True)
 
 
+@contextlib.contextmanager
+def staged_files(paths: Iterable[str | Path]) -> Iterator[Any]:
+    """Write a set of files that belong together all at once (a run's series, figure and
+    animations): yields ``staged(path)``, where to write each of ``paths`` for now.
+
+    The staged files sit in a staging folder beside each target (:func:`atomic_folder_files`,
+    one per folder); they are moved into place only when the block ends without error, so an
+    interrupt or error while any of them is computed or written leaves every earlier file as
+    it was and nothing of the new set.
+    """
+    targets = [Path(p) for p in paths]
+    folders = list(dict.fromkeys(_folder_of(p).resolve() for p in targets))
+    with contextlib.ExitStack() as stack:
+        stages = {f: stack.enter_context(atomic_folder_files(f)) for f in folders}
+
+        def staged(path: str | Path) -> Path:
+            path = Path(path)
+            return stages[_folder_of(path).resolve()] / path.name
+
+        yield staged
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)

@@ -146,12 +146,14 @@ def simulate_to_netcdf(
     sample_dt: float = 0.01,
     dt: float | None = None,
     window_start: float | None = None,
+    shown_as: str | Path | None = None,
 ) -> SimulationResult:
     """Simulate with the RK4 solver, streaming the series to the NetCDF file ``path``.
 
     Arguments as :func:`cditm.simulate` (the RK4 solver only). The file is written atomically
     when the run ends (also when it stops early: then up to where it stopped). Returns the
-    result, its series memory-mapped from the file.
+    result, its series memory-mapped from the file. ``shown_as`` is the file name the result
+    records (default ``path``; another when ``path`` is staged, :func:`cditm.output.staged_files`).
     """
     path = check_output_path(path, (".nc",))
     run = prepare(config, law, t_end, excitation=excitation, mechanism=mechanism,
@@ -165,7 +167,8 @@ def simulate_to_netcdf(
     try:
         started = time.perf_counter()
         traj = solve_rk4(run.problem, dt, sink)
-        solver = dict(traj.solver, wall_time_s=time.perf_counter() - started, streamed=str(path))
+        solver = dict(traj.solver, wall_time_s=time.perf_counter() - started,
+                      streamed=str(shown_as or path))
         n = traj.solver["samples"]
         # the attributes need no series: a result over zero-length rows gives them
         t_end = np.array([(n - 1) * run.problem.sample_dt])
@@ -187,13 +190,15 @@ def simulate_to_netcdf(
 def simulate_for_outputs(outputs: list[Path], config: Config | None = None,
                          law: str | TensionLaw = "damping", t_end: float = 30.0,
                          memory_budget: int = MEMORY_BUDGET,
+                         shown_paths: dict[Path, Path] | None = None,
                          **kwargs: Any) -> tuple[SimulationResult, Path | None]:
     """:func:`cditm.simulate`, or, when the series exceed ``memory_budget`` bytes (default
     :data:`cditm.simulate.MEMORY_BUDGET`), :func:`simulate_to_netcdf` into the first ``.nc`` of
     ``outputs``. Returns the result and the file it was streamed to (``None`` in memory).
 
     A run too long for memory with no ``.nc`` output, or with a ``.csv`` output, is refused
-    before any computing (CSV is not streamed).
+    before any computing (CSV is not streamed). ``shown_paths`` maps an output to the name
+    the result and messages give it (the final name of a staged file).
     """
     method = kwargs.get("method", "rk4")
     run = prepare(config, law, t_end, excitation=kwargs.get("excitation"),
@@ -214,4 +219,5 @@ def simulate_for_outputs(outputs: list[Path], config: Config | None = None,
             f"--sample-dt")
     keep = {k: v for k, v in kwargs.items() if k in ("excitation", "mechanism", "sample_dt",
                                                        "dt", "window_start")}
-    return simulate_to_netcdf(target, config, law, t_end, **keep), target
+    shown = (shown_paths or {}).get(target, target)
+    return simulate_to_netcdf(target, config, law, t_end, shown_as=shown, **keep), target

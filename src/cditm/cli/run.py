@@ -21,6 +21,7 @@ from cditm.cli.sea_options import add_sea_options, cmd_seastates, excitation_fro
 from cditm.config import PARAMS
 from cditm.errors import CditmError
 from cditm.laws import law_names
+from cditm.output import staged_files
 from cditm.sea.settings import default_window_start
 from cditm.settings import RunSettings, load_run_settings
 from cditm.statics import solve_statics
@@ -49,7 +50,8 @@ def register(sub: Any) -> None:
         "cditm simulate --config examples/table1.toml --json",
         "cditm simulate --sea-state 4 --seed 1 --froude-scale 30 --t-end 20",
     ], "--out FILE.nc or FILE.csv (the time series, repeatable) and --plot FILE.png/.pdf/.svg; "
-       "each written atomically, every path checked before the run starts.",
+       "every path checked before the run starts, and all written at once at the end: an "
+       "interrupted run leaves the earlier files as they were.",
         stopped="the run stopped early (non-finite state, out-of-plane swing limit): the "
                 "message says when and why; the files hold the samples up to the stop"))
     add_config_options(p)
@@ -179,16 +181,19 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     )
     outs = _check_simulate_outputs(args)
     excitation = excitation_from_args(args)
-    with warnings.catch_warnings(record=True) as caught:
+    files = [*outs, *([args.plot] if args.plot else []), *args.animate]
+    # all files at once: an interrupt before the last is written leaves every earlier one
+    with staged_files(files) as staged, warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result, streamed = simulate_for_outputs(
-            outs, config, law=run.law, t_end=run.t_end, sample_dt=run.sample_dt, dt=run.dt,
-            method=run.method, excitation=excitation,
+            [staged(p) for p in outs], config, law=run.law, t_end=run.t_end,
+            sample_dt=run.sample_dt, dt=run.dt, method=run.method, excitation=excitation,
             window_start=default_window_start(excitation, run.window_start, run.t_end),
+            shown_paths={staged(p): p for p in outs},
         )
+        _write_simulate_outputs(args, result, outs, streamed, staged)
     for w in dict.fromkeys(str(c.message) for c in caught):
         print(f"cditm: warning: {w}", file=sys.stderr)
-    _write_simulate_outputs(args, result, outs, streamed)
     summary = result.summary()
     if args.json:
         print_json(summary)
@@ -224,14 +229,14 @@ def _check_simulate_outputs(args: argparse.Namespace) -> list[Any]:
 
 
 def _write_simulate_outputs(args: argparse.Namespace, result: Any, outs: list[Any],
-                            streamed: Any) -> None:
+                            streamed: Any, staged: Any) -> None:
     """The result files (copies of the one streamed while running, else written now), the
-    figure and the animations."""
+    figure and the animations, each where ``staged`` says until all are written."""
     from cditm.netcdf3 import copy_file
     from cditm.output import write_dataset
 
     ds = result.to_xarray() if outs and streamed is None else None
-    for path in outs:
+    for path in map(staged, outs):
         if streamed is not None:
             if path != streamed:
                 copy_file(streamed, path)
@@ -240,13 +245,14 @@ def _write_simulate_outputs(args: argparse.Namespace, result: Any, outs: list[An
     if args.plot:
         from cditm.plotting import plot_swing
 
-        plot_swing(result, args.plot)
+        plot_swing(result, staged(args.plot))
     if args.animate:
         from cditm.cli.viz import write_animations
         from cditm.viz.animate import AnimationOptions
         from cditm.viz.scene import scene_from_result
 
-        write_animations(scene_from_result(result), args.animate, AnimationOptions())
+        write_animations(scene_from_result(result), args.animate, AnimationOptions(),
+                         staged)
 
 
 COMMANDS = {"params": cmd_params, "statics": cmd_statics, "simulate": cmd_simulate,

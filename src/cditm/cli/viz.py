@@ -74,13 +74,15 @@ def animation_options(args: argparse.Namespace) -> Any:
                             trail_s=args.trail)
 
 
-def write_animations(scene: Any, paths: list[str], options: Any) -> None:
-    """Write each animation and say what was written (one line each, on stderr)."""
+def write_animations(scene: Any, paths: list[str], options: Any,
+                     staged: Any = None) -> None:
+    """Write each animation (to ``staged(path)`` when given: a set written at once) and say
+    what was written (one line each, on stderr, naming ``path``)."""
     from cditm.viz.animate import write_animation
 
     for path in paths:
-        info = write_animation(scene, path, options)
-        print(f"cditm: wrote {info['path']}: {info['frames']} frames at {info['fps']:.4g} fps "
+        info = write_animation(scene, staged(path) if staged else path, options)
+        print(f"cditm: wrote {path}: {info['frames']} frames at {info['fps']:.4g} fps "
               f"({info['seconds']:.4g} s of playback for {info['sim_seconds']:.4g} s simulated)",
               file=sys.stderr)
 
