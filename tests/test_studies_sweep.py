@@ -308,3 +308,42 @@ def test_comparison_legends_are_outside_and_name_the_window(captured, tmp_path):
     for ax in panels:
         box = ax.get_legend().get_window_extent()
         assert not any(_overlaps(box, other.get_window_extent()) for other in fig.axes)
+
+
+@pytest.fixture
+def interrupted_after_one(monkeypatch):
+    """run_sweep as if Ctrl-C came after the first case: the rest not run."""
+    import cditm.studies.sweep as sweep
+    from cditm.batch import STATUS_NOT_RUN
+
+    real = sweep.run_sweep
+
+    def interrupted(*args, **kwargs):
+        ds = real(*args, **kwargs)
+        ds["status"].values[1:] = STATUS_NOT_RUN
+        ds.attrs["interrupted"] = 1
+        return ds
+
+    monkeypatch.setattr(sweep, "run_sweep", interrupted)
+
+
+def test_an_interrupted_sweep_into_an_empty_folder_claims_no_earlier_files(
+        capsys, tmp_path, interrupted_after_one):
+    out = tmp_path / "sw"
+    assert main(["sweep", "F1s=30,40,50", "--t-end", "1", "--no-plot", "--out-dir",
+                 str(out)]) == 130
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err.startswith("cditm: interrupted: 2 of 3 case(s) not run;"), err
+    assert "left as" not in err  # there was no earlier sweep to leave
+    assert sorted(p.name for p in out.iterdir()) == ["sweep.partial.csv", "sweep.partial.nc"]
+
+
+def test_a_complete_sweep_removes_what_an_interrupted_one_left(capsys, tmp_path, monkeypatch,
+                                                              interrupted_after_one):
+    out = tmp_path / "sw"
+    argv = ["sweep", "F1s=30,40,50", "--t-end", "1", "--no-plot", "--out-dir", str(out)]
+    assert main(argv) == 130
+    monkeypatch.undo()  # the next sweep runs to the end
+    assert main(argv) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["sweep.csv", "sweep.nc"]
+    capsys.readouterr()

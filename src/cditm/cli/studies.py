@@ -36,7 +36,8 @@ def register(sub: Any) -> None:
            "parameter (unless --no-plot), moved into DIR together once all are written. An "
            "interrupted sweep writes only "
            "DIR/sweep.partial.csv and DIR/sweep.partial.nc (the cases that finished) and "
-           "leaves the files of a complete sweep as they were. At most 1,000,000 cases.",
+           "leaves the files of a complete sweep as they were (a complete sweep removes "
+           "them). At most 1,000,000 cases.",
             stopped="a case stopped early or failed (its row says why in 'message')",
             interrupted="interrupted (Ctrl-C): the finished cases are in sweep.partial.*; "
                         "nothing else is replaced"))
@@ -173,9 +174,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     status = ds["status"].values
     interrupted = bool(ds.attrs.get("interrupted"))
     not_run = int((status == STATUS_NOT_RUN).sum())
-    kept = f"{', '.join(p.name for p in complete_files)} in {out_dir} were left as they were"
+    earlier = [p.name for p in complete_files if p.exists()]
+    kept = (f"; {', '.join(earlier)} in {out_dir} {'was' if len(earlier) == 1 else 'were'} "
+            f"left as {'it was' if len(earlier) == 1 else 'they were'}" if earlier else "")
     if interrupted and not_run == status.size:
-        print(f"cditm: warning: interrupted before any case finished: nothing written; {kept}",
+        print(f"cditm: interrupted before any case finished: nothing written{kept}",
               file=sys.stderr)
         return EXIT_INTERRUPTED
     header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
@@ -187,9 +190,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     else:
         _print_sweep(ds, header, rows, values, run.t_end, files)
     if interrupted:
-        print(f"cditm: warning: interrupted: {not_run} of {status.size} case(s) not run; "
+        print(f"cditm: interrupted: {not_run} of {status.size} case(s) not run; "
               f"{' and '.join(files)} hold the {status.size - not_run} that finished "
-              f"(status -2: not run); {kept}", file=sys.stderr)
+              f"(status -2: not run){kept}", file=sys.stderr)
         return EXIT_INTERRUPTED
     bad = int((status != 0).sum())
     if bad:

@@ -303,7 +303,8 @@ def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir
     """Write ``sweep.csv``, ``sweep.nc`` and one figure per swept parameter into ``out_dir``.
 
     ``partial`` (an interrupted batch): write ``sweep.partial.csv`` and ``sweep.partial.nc``
-    instead, and no figures, leaving the files of an earlier complete sweep as they are.
+    instead, and no figures, leaving the files of an earlier complete sweep as they are; a
+    complete sweep removes the ``sweep.partial.*`` an interrupted one left.
     Returns the table header, its rows and the files written. The files are written into a
     staging folder and moved into ``out_dir`` together once all are written, so an error or
     Ctrl-C while writing never leaves a new table beside old figures. ``scenario`` (the
@@ -334,4 +335,7 @@ def write_sweep(ds: Any, values: dict[str, list[float]], config: Config, out_dir
                 plot_sweep(xs, lines, stage / figure, axis_label(name, _unit(name) or "-"),
                            title=f"cditm sweep of {name}" + (f": {scenario}" if scenario else ""))
                 files.append(str(out_dir / figure))
+    if not partial:  # a complete sweep supersedes what an interrupted one kept
+        for stale in sweep_files(out_dir, list(values), partial=True):
+            stale.unlink(missing_ok=True)
     return header, rows, files
