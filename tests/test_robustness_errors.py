@@ -338,3 +338,28 @@ def test_animation_speeds_give_a_playable_file(capsys, tmp_path, speed, text):
     err = capsys.readouterr().err
     assert rc == 2 and text in err, err
     assert not (tmp_path / "a.gif").exists()
+
+
+@pytest.mark.parametrize(("argv", "text"), [
+    (["modes", "--period", "1e-300"], "period=1e-300 s is not allowed"),  # unused, still checked
+    (["sweep", "F1s=30", "--laws", "", "--t-end", "1"], "--laws '': give a comma-separated"),
+    (["compare", "--laws", ""], "--laws '': give a comma-separated"),
+    (["simulate", "--set", "m_P=1e-300"], "cannot hold the payload (m_P g = 9.8e-300 N)"),
+])
+def test_smaller_findings_of_the_trial_are_one_line(capsys, tmp_path, monkeypatch, argv, text):
+    monkeypatch.chdir(tmp_path)
+    err = error_line(capsys, *argv)
+    assert text in err
+
+
+def test_a_config_with_a_byte_order_mark_reads_as_without(capsys, tmp_path):
+    from cditm.fileinput import read_toml
+
+    bom = tmp_path / "bom.toml"
+    bom.write_bytes(b"\xef\xbb\xbf[run]\nt_end = 2\n")
+    assert read_toml(bom) == {"run": {"t_end": 2}}
+
+
+def test_animate_says_a_folder_is_a_folder(capsys, tmp_path):
+    err = error_line(capsys, "animate", str(tmp_path), "--out", str(tmp_path / "a.gif"))
+    assert "is a folder; give a result file (.nc)" in err

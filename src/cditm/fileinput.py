@@ -121,10 +121,11 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     """Read a TOML file; malformed TOML raises :class:`ConfigError` saying where.
 
     Only a regular file of at most :data:`MAX_TOML_BYTES` is read (not a
-    device, FIFO or huge file).
+    device, FIFO or huge file). A UTF-8 byte-order mark (as Windows editors write) is
+    skipped, as in the CSV files.
     """
     path = Path(path)
-    text = read_bounded_text(path, "config file", MAX_TOML_BYTES)
+    text = read_bounded_text(path, "config file", MAX_TOML_BYTES).removeprefix("\ufeff")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

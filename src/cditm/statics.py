@@ -268,9 +268,10 @@ def _rest_pose(geo: MechanismGeometry, f: np.ndarray, d: np.ndarray, config: Con
         if np.max(np.abs(psi)) > MAX_REST_SWING:
             break
     raise StaticsError(
-        f"the set pre-tensions cannot hold the payload at rest: no equilibrium pose within "
-        f"{math.degrees(MAX_REST_SWING):g} deg of plumb (lower the pre-tensions or move the "
-        f"anchors)")
+        f"the set pre-tensions ({', '.join(f'{v:g}' for v in f)} N) cannot hold the payload "
+        f"(m_P g = {weight:.4g} N) at rest: no equilibrium pose within "
+        f"{math.degrees(MAX_REST_SWING):g} deg of plumb (lower the pre-tensions, raise m_P or "
+        f"move the anchors)")
 
 
 STATICS_PARAMS = (*GEOMETRY_PARAMS, "L_PD", "m_P", "g", "F1s", "F2s", "F3s", "delta1",

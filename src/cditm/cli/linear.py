@@ -94,6 +94,8 @@ def _equivalent_model(model: Any, args: argparse.Namespace, config: Any) -> Any:
     from cditm.linear.rao import check_amplitude, check_periods
 
     amp = check_amplitude(args.amplitude)
+    if args.period is not None:
+        check_periods([args.period])  # also when unused (no --amplitude): a typo says so
     if amp is None:
         return model
     period = float(check_periods([args.period if args.period is not None

@@ -217,7 +217,7 @@ def _sweep_inputs(args: argparse.Namespace) -> tuple[Any, ...]:
     config = load_config(args)
     run = load_run_settings(args.config).updated(law=args.law, t_end=args.t_end,
                                                  window_start=args.window_start)
-    laws = _laws_list(args.laws) if args.laws else None
+    laws = _laws_list(args.laws) if args.laws is not None else None  # "" is an error
     if laws and args.law:
         raise ConfigError("give either --law or --laws, not both")
     sea = sea_settings_from_args(args)
@@ -313,8 +313,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
                                         excitation=excitation, t_end=run.t_end,
                                         window_start=window_start)
     else:
-        comp, rows = compare(config, _laws_list(args.laws or "none,constant,damping"),
-                             excitation=excitation, t_end=run.t_end, window_start=window_start)
+        laws = args.laws if args.laws is not None else "none,constant,damping"
+        comp, rows = compare(config, _laws_list(laws), excitation=excitation, t_end=run.t_end,
+                             window_start=window_start)
     _compare_figures(args, comp, rows, excitation, config)
     stopped = comp.stopped()
     runs = {law: {"status": "stopped" if law in stopped else "finished",

@@ -103,7 +103,9 @@ def load_scene(path: str | Path) -> Scene:
 
     path = Path(path)
     if not path.is_file():
-        raise ConfigError(f"{path}: no such file")
+        what = ("is a folder" if path.is_dir() else "is not a regular file" if path.exists()
+                else "no such file")
+        raise ConfigError(f"{path}: {what}; give a result file (.nc) of cditm simulate --out")
     try:
         ds = xr.open_dataset(path, engine="scipy", decode_times=False)
     except Exception as exc:  # any reader failure means "not a result file"
