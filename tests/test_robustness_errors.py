@@ -363,3 +363,18 @@ def test_a_config_with_a_byte_order_mark_reads_as_without(capsys, tmp_path):
 def test_animate_says_a_folder_is_a_folder(capsys, tmp_path):
     err = error_line(capsys, "animate", str(tmp_path), "--out", str(tmp_path / "a.gif"))
     assert "is a folder; give a result file (.nc)" in err
+
+
+def test_validate_names_a_window_start_past_the_record(capsys, tmp_path):
+    rec = tmp_path / "v.csv"
+    _sine_csv(rec, "t,psi_i,psi_o", 3.0, n=1001, dt=0.01)
+    err = error_line(capsys, "validate", "--measured", str(rec), "--window-start", "100")
+    assert "window_start=100 s is out of range; allowed: [0, 10) s" in err
+
+
+@pytest.mark.parametrize("rows", [1, 4, 8])
+def test_a_short_motion_record_asks_for_the_same_rows_at_any_length(capsys, tmp_path, rows):
+    rec = tmp_path / "m.csv"
+    _sine_csv(rec, "t,theta1x,theta1y", 1.0, n=rows)
+    err = error_line(capsys, "simulate", "--t-end", "0.1", "--motion", str(rec))
+    assert f"{rows} data rows; need at least 9" in err

@@ -398,10 +398,13 @@ def cmd_validate(args: argparse.Namespace) -> int:
     measured = read_measured_csv(args.measured)
     run = load_run_settings(args.config).updated(law=args.law, window_start=args.window_start)
     t_end = _record_duration(args.measured, measured["t"], run.sample_dt)
+    if run.window_start is not None and run.window_start >= t_end:
+        raise ConfigError(f"window_start={run.window_start:g} s is out of range; allowed: "
+                          f"[0, {t_end:g}) s (the record --measured {args.measured} ends at "
+                          f"t={float(measured['t'][-1]):g} s)")
     try:
         result = simulate(config, law=run.law, t_end=t_end, sample_dt=run.sample_dt,
-                          window_start=run.window_start if run.window_start is None
-                          or run.window_start <= t_end else t_end)
+                          window_start=run.window_start)
     except ConfigError as exc:
         if not str(exc).startswith("t_end="):
             raise

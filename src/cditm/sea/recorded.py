@@ -90,8 +90,8 @@ def read_motion_csv(path: str | Path) -> tuple[np.ndarray, dict[str, np.ndarray]
         i = int(bad[0]) + 1
         raise ConfigError(f"{table.path}: line {lines[i]}: t={t[i]:g} s is not after the "
                           f"previous row's t={t[i - 1]:g} s (time must increase)")
-    if t.size < 4:
-        raise ConfigError(f"{table.path}: {t.size} data rows; need at least 4")
+    if t.size < MIN_WINDOW:  # what the smoothing needs (RecordedMotion checks the same)
+        raise ConfigError(f"{table.path}: {t.size} data rows; need at least {MIN_WINDOW}")
     return t, {c: v for c, v in table.columns.items() if c != "t"}, lines
 
 
