@@ -284,9 +284,6 @@ def _operability_inputs(args: argparse.Namespace) -> tuple[Any, ...]:
 
     spec = build_spec(args)
     criteria = load_criteria(args.config, args.criterion, args.characteristic)
-    for name, value in (("--workers", args.workers), ("--chunk", args.chunk)):
-        if value is not None and value < 1:
-            raise ConfigError(f"{name} {value} is out of range; allowed: an integer >= 1")
     if args.scheduler is not None:
         check_scheduler_address(args.scheduler)
     table = None
