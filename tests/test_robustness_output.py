@@ -389,3 +389,41 @@ def test_a_streamed_run_records_its_own_name_not_the_staged_one(capsys, tmp_path
         assert ds.sizes["t"] == 801
         assert json.loads(ds.attrs["solver"])["streamed"] == str(out)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.nc"]
+
+
+def _interrupt(*args, **kwargs):
+    raise KeyboardInterrupt
+
+
+def test_an_interrupted_operability_keeps_its_earlier_set_of_files(capsys, tmp_path,
+                                                                   monkeypatch):
+    import cditm.operations.plotting
+
+    out = tmp_path / "op"
+    out.mkdir()
+    old = {name: f"old {name}".encode() for name in
+           ("operability.csv", "operability_limits.csv", "operability.nc", "operability.png")}
+    for name, data in old.items():
+        (out / name).write_bytes(data)
+    monkeypatch.setattr(cditm.operations.plotting, "plot_operability", _interrupt)  # the last
+    assert main(["operability", "--hs", "1", "--tp", "6", "--seeds", "1", "--duration", "10",
+                 "--froude-scale", "30", "--out-dir", str(out),
+                 "--store", str(tmp_path / "store")]) == 130
+    capsys.readouterr()
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == old  # the csv were new before
+    assert temps(out) == []
+
+
+def test_an_interrupted_compare_keeps_both_earlier_figures(capsys, tmp_path, monkeypatch):
+    import cditm.studies.plotting
+
+    old = {tmp_path / "c.png": b"old c", tmp_path / "r.png": b"old r"}
+    for path, data in old.items():
+        path.write_bytes(data)
+    monkeypatch.setattr(cditm.studies.plotting, "plot_reduction", _interrupt)  # the second
+    assert main(["compare", "--laws", "none,damping", "--t-end", "6", "--plot",
+                 str(tmp_path / "c.png"), "--plot-reduction", str(tmp_path / "r.png")]) == 130
+    capsys.readouterr()
+    for path, data in old.items():
+        assert path.read_bytes() == data, path
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.png", "r.png"]

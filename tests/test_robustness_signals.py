@@ -132,3 +132,19 @@ def test_ctrl_c_after_the_command_returned_keeps_its_exit_code(tmp_path):
                           preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     assert proc.returncode == 0, proc.stderr
     assert "status: finished" in proc.stdout
+
+
+def test_a_figure_worker_ends_quietly_on_sigterm(tmp_path):
+    # a forked worker inherits the parent's handler, which raises Terminated for the parent's
+    # clean-up: in a worker that printed a traceback (paper under SIGTERM, 7 of 8 times)
+    script = ("import os, signal, time\n"
+              "from cditm.cli import _sigterm_raises\n"
+              "from cditm.studies.report import _figure_worker\n"
+              "with _sigterm_raises():\n"
+              "    _figure_worker()\n"
+              "    os.kill(os.getpid(), signal.SIGTERM)\n"
+              "    time.sleep(5)\n")
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120, cwd=tmp_path)
+    assert proc.returncode == -signal.SIGTERM, (proc.returncode, proc.stderr)
+    assert proc.stderr == ""

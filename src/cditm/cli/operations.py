@@ -377,45 +377,45 @@ def _json_cell(cell: dict[str, Any], criteria: Any) -> dict[str, Any]:
 
 def write_outputs(out_dir: Path, spec: Any, criteria: Any, ev: Any, work: Any, *,
                   plot: bool, digest: str) -> list[str]:
-    """The cell table, the limits table (CSV), a NetCDF of both, workability, the figure."""
+    """The cell table, the limits table (CSV), a NetCDF of both, workability, the figure:
+    staged and moved into ``out_dir`` together (an interrupt while they are written leaves
+    an earlier set as it was)."""
     import json
 
-    from cditm.output import write_table_csv
+    from cditm.output import atomic_folder_files, write_table_csv
 
     comments = {"cditm": "operability table (one row per cell)", "spec_digest": digest,
                 "criteria": json.dumps(criteria.as_dict()),
                 "seeds": f"{spec.seeds} per cell, {spec.seed0}..{spec.seed0 + spec.seeds - 1}",
                 "lift": f"{spec.duration:g} s (simulation time) after {spec.settled:g} s of "
                         f"start-up; Froude scale {spec.froude_scale:g}"}
-    files = []
-    header = list(ev.cells[0]) if ev.cells else []
-    rows = [[_csv(c[k]) for k in header] for c in ev.cells]
-    path = out_dir / "operability.csv"
-    write_table_csv(path, header, rows, comments)
-    files.append(str(path))
-    lim_header = list(ev.limits[0]) if ev.limits else []
-    path = out_dir / "operability_limits.csv"
-    write_table_csv(path, lim_header, [[_csv(r[k]) for k in lim_header] for r in ev.limits],
-                    comments | {"cditm": "limiting Hs [m] per law/mechanism, heading, Tp"})
-    files.append(str(path))
-    if work:
-        path = out_dir / "workability.csv"
-        wh = list(work[0])
-        write_table_csv(path, wh, [[_csv(r[k]) for k in wh] for r in work],
-                        comments | {"cditm": "workability: fraction of time operable"})
-        files.append(str(path))
-    path = out_dir / "operability.nc"
-    _write_netcdf(path, spec, criteria, ev, digest)
-    files.append(str(path))
-    if plot and ev.cells:
-        from cditm.operations.plotting import plot_operability, scenario_title
+    names = []
+    with atomic_folder_files(out_dir) as stage:
+        header = list(ev.cells[0]) if ev.cells else []
+        rows = [[_csv(c[k]) for k in header] for c in ev.cells]
+        write_table_csv(stage / "operability.csv", header, rows, comments)
+        names.append("operability.csv")
+        lim_header = list(ev.limits[0]) if ev.limits else []
+        write_table_csv(stage / "operability_limits.csv", lim_header,
+                        [[_csv(r[k]) for k in lim_header] for r in ev.limits],
+                        comments | {"cditm": "limiting Hs [m] per law/mechanism, heading, Tp"})
+        names.append("operability_limits.csv")
+        if work:
+            wh = list(work[0])
+            write_table_csv(stage / "workability.csv", wh,
+                            [[_csv(r[k]) for k in wh] for r in work],
+                            comments | {"cditm": "workability: fraction of time operable"})
+            names.append("workability.csv")
+        _write_netcdf(stage / "operability.nc", spec, criteria, ev, digest)
+        names.append("operability.nc")
+        if plot and ev.cells:
+            from cditm.operations.plotting import plot_operability, scenario_title
 
-        path = out_dir / "operability.png"
-        plot_operability(ev.cells, path, scenario_title(
-            criteria.characteristic, list(criteria.names()), spec.seeds, spec.duration,
-            dict(spec.sea)))
-        files.append(str(path))
-    return files
+            plot_operability(ev.cells, stage / "operability.png", scenario_title(
+                criteria.characteristic, list(criteria.names()), spec.seeds, spec.duration,
+                dict(spec.sea)))
+            names.append("operability.png")
+    return [str(out_dir / name) for name in names]
 
 
 def _csv(value: Any) -> Any:

@@ -333,20 +333,26 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 def _compare_figures(args: argparse.Namespace, comp: Any, rows: list[dict[str, Any]],
                      excitation: Any, config: Any) -> None:
-    """The comparison's figures asked for (``--plot``, ``--plot-reduction``)."""
-    if args.plot:
-        from cditm.studies.plotting import plot_comparison
+    """The comparison's figures asked for (``--plot``, ``--plot-reduction``), written as one
+    set (an interrupt while the second is drawn leaves both earlier ones)."""
+    from cditm.output import staged_files
 
-        plot_comparison(comp.t, comp.series, args.plot, comp.window,
-                        f"cditm compare: {', '.join(comp.metrics)}; "
-                        + _scenario(excitation, config))
-    if args.plot_reduction:
-        from cditm.studies.plotting import plot_reduction
+    figures = [p for p in (args.plot, args.plot_reduction) if p]
+    with staged_files(figures) as staged:
+        if args.plot:
+            from cditm.studies.plotting import plot_comparison
 
-        bars = [{k: math.nan if v is None else v for k, v in row.items()
-                 if k not in ("status", "message")} for row in rows]
-        plot_reduction(bars, args.plot_reduction, "reduction = 1 - with/without (law none); "
-                       + _scenario(excitation, config))
+            plot_comparison(comp.t, comp.series, staged(args.plot), comp.window,
+                            f"cditm compare: {', '.join(comp.metrics)}; "
+                            + _scenario(excitation, config))
+        if args.plot_reduction:
+            from cditm.studies.plotting import plot_reduction
+
+            bars = [{k: math.nan if v is None else v for k, v in row.items()
+                     if k not in ("status", "message")} for row in rows]
+            plot_reduction(bars, staged(args.plot_reduction),
+                           "reduction = 1 - with/without (law none); "
+                           + _scenario(excitation, config))
 
 
 def _print_comparison(comp: Any, rows: list[dict[str, Any]], stopped: dict[str, str]) -> None:

@@ -381,13 +381,17 @@ def write_figures(run: P.PaperRun, out_dir: Path) -> dict[str, str]:
 
 
 def _figure_worker() -> None:
-    """Set up a figure process: Ctrl-C is the parent's to handle; matplotlib loaded now."""
+    """Set up a figure process: Ctrl-C is the parent's to handle, SIGTERM ends it quietly
+    (a forked worker inherits the parent's handler, which raises for the parent's clean-up:
+    a traceback here); matplotlib loaded now."""
     import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
     from cditm.plotting import _pyplot
     from cditm.studies.plotting import reusing_figures
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
     _pyplot()
     reusing_figures(True)
 
