@@ -148,3 +148,18 @@ def test_a_figure_worker_ends_quietly_on_sigterm(tmp_path):
                           timeout=120, cwd=tmp_path)
     assert proc.returncode == -signal.SIGTERM, (proc.returncode, proc.stderr)
     assert proc.stderr == ""
+
+
+def test_sigterm_sent_to_the_process_and_its_group_is_one_request(tmp_path):
+    # GNU timeout (and systemd, container runtimes) signal the process, then its group: the
+    # echo used to end the clean-up at once (exit -15, no message; 2 of 12 runs in a trial)
+    proc = subprocess.Popen([str(CDITM), *LONG_SWEEP], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    time.sleep(2.5)  # running its cases, with the handler in place
+    proc.send_signal(signal.SIGTERM)
+    os.killpg(proc.pid, signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, (proc.returncode, err)
+    assert err.strip().splitlines()[-1] == "cditm: terminated", err
+    assert "Traceback" not in err
+    assert no_temporary_files(tmp_path)

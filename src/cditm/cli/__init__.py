@@ -19,6 +19,7 @@ import os
 import signal
 import sys
 import threading
+import time
 from collections.abc import Iterator, Sequence
 
 from cditm._version import __version__
@@ -55,19 +56,31 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+SIGTERM_ECHO_S = 1.0  # [s] a second SIGTERM this soon after the first is the same request
+
+
 @contextlib.contextmanager
 def _sigterm_raises() -> Iterator[None]:
     """While in the block, SIGTERM raises :class:`~cditm.errors.Terminated` (main thread).
 
     So a terminated command unwinds like an interrupted one: partial files are removed.
-    A second SIGTERM during that clean-up ends the process at once.
+    A second SIGTERM during that clean-up ends the process at once, unless it comes within
+    :data:`SIGTERM_ECHO_S` of the first: GNU ``timeout``, systemd and container runtimes send
+    one to the process and one to its group, which is the same request.
     """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def handler(signum: int, frame: object) -> None:
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        first = time.monotonic()
+
+        def again(signum: int, frame: object) -> None:
+            if time.monotonic() - first > SIGTERM_ECHO_S:
+                signal.signal(signal.SIGTERM, signal.SIG_DFL)
+                os.kill(os.getpid(), signal.SIGTERM)
+
+        signal.signal(signal.SIGTERM, again)
         raise Terminated(signum)
 
     previous = signal.signal(signal.SIGTERM, handler)
