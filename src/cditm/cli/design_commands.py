@@ -71,12 +71,9 @@ def register(sub: Any) -> None:
 def cmd_optimize(args: argparse.Namespace) -> int:
     from cditm.design.optimize import optimize, write_outputs
     from cditm.design.spec import load_spec
-    from cditm.errors import ConfigError
     from cditm.studies.sweep import prepare_out_dir
 
     spec = load_spec(args.spec)
-    if args.workers is not None and args.workers < 1:
-        raise ConfigError(f"--workers {args.workers} must be >= 1")
     out_dir = Path(args.out_dir)
     if args.resume and not (out_dir / "state.npz").exists():
         print(f"cditm: warning: --resume: no saved state in {out_dir}; starting afresh",

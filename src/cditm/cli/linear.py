@@ -94,12 +94,11 @@ def _equivalent_model(model: Any, args: argparse.Namespace, config: Any) -> Any:
     from cditm.linear.rao import check_amplitude, check_periods
 
     amp = check_amplitude(args.amplitude)
-    if args.period is not None:
-        check_periods([args.period])  # also when unused (no --amplitude): a typo says so
-    if amp is None:
-        return model
+    # checked also when unused (no --amplitude): a typo says so
     period = float(check_periods([args.period if args.period is not None
                                   else config.period])[0])
+    if amp is None:
+        return model
     if describing.require_split(model) is None:
         return model
     return describing.regular(model, 2 * math.pi / period, args.input, math.radians(amp)).model
