@@ -184,3 +184,26 @@ def test_importing_the_package_loads_no_figures_or_datasets():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True, timeout=300)
     assert out.stdout.strip() == ""
+
+
+def test_sea_motion_and_harmonic_balance_load_no_scipy_integrate_or_optimize():
+    # scipy.integrate brings scipy.optimize and scipy.sparse (half a second of start-up, paid
+    # by every sea-state run and the paper report); scipy.special another 0.2 s. The sea
+    # synthesis and the describing-function analysis need none of them on their usual path
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, cditm\n"
+        "from cditm.sea import IrregularMotion, SeaSpec\n"
+        "from cditm.linear import linearize\n"
+        "from cditm.linear.describing import harmonic_balance\n"
+        "IrregularMotion.from_sea(SeaSpec(seed=1, sea_state=4))\n"
+        "lin = linearize(cditm.Config(), law='damping')\n"
+        "harmonic_balance(lin, 2 * 3.141592653589793 / 6.0, 'roll', 0.14)\n"
+        "print(','.join(sorted(m for m in sys.modules if m in "
+        "{'scipy.integrate', 'scipy.optimize', 'scipy.special', 'scipy.sparse'})))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip() == ""

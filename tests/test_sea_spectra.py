@@ -65,6 +65,35 @@ def test_jonswap_normalisation_agrees_with_dnv_approximation(gamma):
         assert exact == pytest.approx(1.0, rel=1e-9)  # gamma 1 is Pierson-Moskowitz
 
 
+@pytest.mark.parametrize(("gamma", "sigma_a", "sigma_b"), [
+    (1.0, 0.07, 0.09), (3.3, 0.07, 0.09), (5.0, 0.07, 0.09), (20.0, 0.07, 0.09),
+    (3.3, 0.005, 0.005), (3.3, 0.5, 0.5), (7.0, 0.02, 0.2)])
+def test_jonswap_normalisation_matches_adaptive_quadrature(gamma, sigma_a, sigma_b):
+    """The Gauss-Legendre pieces give scipy's adaptive quadrature's integral (to 1e-12),
+    narrow and wide peaks alike."""
+    from scipy import integrate
+
+    def f(x):
+        return float(spectra._jonswap_shape(np.array([x]), gamma, sigma_a, sigma_b)[0])
+
+    near_peak = [c for c in (1.0 - 3 * sigma_a, 1.0, 1.0 + 3 * sigma_b) if 0.0 < c < 4.0]
+    total = (integrate.quad(f, 0.0, 4.0, points=near_peak, limit=500, epsabs=0,
+                            epsrel=1e-13)[0]
+             + integrate.quad(f, 4.0, np.inf, limit=200, epsabs=0, epsrel=1e-13)[0])
+    assert spectra.jonswap_normalisation(gamma, sigma_a, sigma_b) == pytest.approx(
+        (1 / 16) / total, rel=1e-12)
+
+
+def test_cumulative_trapezoid_is_scipys():
+    from scipy import integrate
+
+    rng = np.random.default_rng(4)
+    x = np.sort(rng.uniform(0, 5, 300))
+    y = rng.normal(size=300)
+    np.testing.assert_array_equal(spectra.cumulative_trapezoid(y, x),
+                                  integrate.cumulative_trapezoid(y, x, initial=0.0))
+
+
 def test_jonswap_with_gamma_one_is_pierson_moskowitz():
     w = np.linspace(0.1, 3.0, 300)
     np.testing.assert_allclose(spectra.jonswap(w, 2.0, 8.0, 1.0),

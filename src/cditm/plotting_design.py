@@ -158,7 +158,7 @@ def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
                             label=law, color=colours[law])
             ax.axhline(100 * threshold, color="k", ls="--", lw=0.8,
                        label=f"paper: > {100 * threshold:.0f} % reduction")
-            ax.set_title(f"{geo}, regular roll {roll:g} deg{motion}", fontsize=9)
+            ax.set_title(f"{geo}, regular roll {roll:g} deg{motion}", fontsize=9, y=1.0)
             ax.grid(alpha=0.3)
             if g == 0:
                 ax.set_ylabel("peak in-plane swing ψi reduction [%]")

@@ -69,7 +69,7 @@ def _rao_column(ax_a: Any, ax_p: Any, raos: Sequence[tuple[str, Any]], name: str
     if peaks and min(lows) > 1e-9 * max(peaks) and max(peaks) > 20 * min(lows):
         ax_a.set_yscale("log")
     display = quantity(name)[0]
-    ax_a.set_title(display, fontsize=9)
+    ax_a.set_title(display, fontsize=9, y=1.0)
     ax_a.set_ylabel(f"{display.split()[-1]} amplitude [{unit}]")
     ax_p.set_ylabel(f"{display.split()[-1]} phase lead [deg]")
     ax_p.set_xlabel("period T [s]")

@@ -37,7 +37,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import erf
 
 from cditm.errors import ConfigError
 from cditm.linear.linearize import LinearModel, TaglineSplit
@@ -73,6 +72,8 @@ def gaussian_gain(s: np.ndarray, c: float, delta: np.ndarray) -> np.ndarray:
     delta = np.asarray(delta, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         x = np.where(s > 0, delta / (math.sqrt(2.0) * c * np.where(s > 0, s, 1.0)), np.inf)
+    from scipy.special import erf  # here: scipy.special takes 0.2 s to load
+
     return c * erf(x)
 
 
@@ -235,10 +236,12 @@ def harmonic_balance(model: LinearModel, omega: float, input: str, amplitude: fl
     alternating frequency-time method (Cameron & Griffin, J. Appl. Mech. 56, 1989): the rates
     ``v(t)`` from their harmonics, the clipped forces ``clip(c v)`` in time, their harmonics by
     FFT, and per harmonic ``V_n = H_vf(n w) F_n + H_vu(n w) U`` (``H`` from the linear
-    model with constant tensions). Solved by MINPACK's hybrid method from the describing-function
-    solution. The damper couples the payload to the crane with a time constant ``m / c`` (about
-    10 ms at Table 1), so the system does not filter the clip's higher harmonics and one
-    harmonic is not enough when a band saturates; 7 reproduce the time domain.
+    model with constant tensions). Solved from the describing-function solution by Newton's
+    method with the exact Jacobian (MINPACK's hybrid method where a corner of the clip stalls
+    it, then continuation in the amplitude). The damper couples the payload to the crane with
+    a time constant ``m / c`` (about 10 ms at Table 1), so the system does not filter the
+    clip's higher harmonics and one harmonic is not enough when a band saturates; 7
+    reproduce the time domain.
 
     Parameters
     ----------
@@ -270,8 +273,6 @@ def harmonic_balance(model: LinearModel, omega: float, input: str, amplitude: fl
 def _balance(model: LinearModel, split: TaglineSplit, omega: float, input: str,
              amplitude: float, harmonics: int, m: int) -> Periodic:
     """:func:`harmonic_balance` with ``m`` samples per period."""
-    from scipy import optimize
-
     j = model.input_index(input)
     const = split.constant
     k = split.delta.size
@@ -340,6 +341,8 @@ def _balance(model: LinearModel, split: TaglineSplit, omega: float, input: str,
     def solve(x_start: np.ndarray) -> tuple[np.ndarray, float]:
         x, res = _newton(residual, x_start)
         if not res <= 1e-8 * scale:  # a non-smooth corner stalled Newton: MINPACK from there
+            from scipy import optimize  # here: it takes 0.4 s to load, and Newton mostly does
+
             x = optimize.root(residual, x, jac=True, method="hybr",
                               options={"xtol": 1e-13}).x
             res = float(np.max(np.abs(residual(x)[0])))
@@ -355,8 +358,7 @@ def _balance(model: LinearModel, split: TaglineSplit, omega: float, input: str,
     if not res <= 1e-8 * scale:
         raise ConfigError(f"the harmonic balance did not converge (residual {res:.2g} m/s); "
                           f"allowed: fewer harmonics, a smaller amplitude, or the linear model")
-    sol = optimize.OptimizeResult(x=x)
-    v_hat = unpack(sol.x)
+    v_hat = unpack(x)
     v, f, f_hat = forces(v_hat)
     # outputs: swing from the linear model with constant tensions, tensions = F_s + f
     h_zf = const.C[None] @ pg  # (N, p, K)

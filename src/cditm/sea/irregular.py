@@ -367,9 +367,7 @@ def frequency_grid(spec: SeaSpec) -> np.ndarray:
 
 def equal_energy_bins(omega: np.ndarray, weight: np.ndarray, n: int) -> np.ndarray:
     """Edges (``n + 1``) of ``n`` bins holding equal shares of ``weight`` on ``omega``."""
-    from scipy import integrate
-
-    cum = integrate.cumulative_trapezoid(weight, omega, initial=0.0)
+    cum = spectra.cumulative_trapezoid(weight, omega)
     cum /= cum[-1]
     # strictly increasing for the inverse interpolation: a flat stretch gets a tiny slope
     cum = np.maximum.accumulate(cum + 1e-12 * np.linspace(0.0, 1.0, cum.size))

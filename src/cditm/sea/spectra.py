@@ -12,6 +12,7 @@ second form of the JONSWAP normalisation.
 
 from __future__ import annotations
 
+import itertools
 import math
 from functools import lru_cache
 
@@ -83,22 +84,35 @@ def _jonswap_shape(x: np.ndarray, gamma: float, sigma_a: float, sigma_b: float) 
     return out
 
 
+#: Gauss-Legendre points per piece of the normalising integral: on pieces that hold the peak's
+#: Gaussian within 8 sigma, 64 points give the integral to 1e-15 (tests compare adaptive
+#: quadrature)
+GAUSS_POINTS = 64
+
+
 @lru_cache(maxsize=256)
 def jonswap_normalisation(gamma: float, sigma_a: float = SIGMA_A,
                           sigma_b: float = SIGMA_B) -> float:
     """Exact normalising factor ``A_gamma`` so that the JONSWAP spectrum has ``m0 = Hs^2/16``.
 
     DNV-RP-C205 eq. 3.5.5.3 gives the approximation ``A_gamma = 1 - 0.287 ln(gamma)``; this is
-    the exact value ``(1/16) / integral(shape)`` by adaptive quadrature (the PM shape alone
-    integrates to 1/16), so the spectrum returns the Hs asked for.
+    the exact value ``(1/16) / integral(shape)`` (the PM shape alone integrates to 1/16), so
+    the spectrum returns the Hs asked for. The integral is Gauss-Legendre quadrature on pieces
+    of ``x = w / wp`` split at the peak and 8 sigma either side of it, and ``x = 4 / t`` over
+    the tail above 4, where the shape falls as ``x^-5``.
     """
-    def f(x: float) -> float:
-        return float(_jonswap_shape(np.array([x]), gamma, sigma_a, sigma_b)[0])
-
-    from scipy import integrate  # here, not at import: it costs 0.15 s of start-up
-
-    parts = [integrate.quad(f, a, b, limit=200, epsabs=0, epsrel=1e-12)[0]
-             for a, b in ((0.0, 0.8), (0.8, 1.0), (1.0, 1.3), (1.3, 4.0), (4.0, np.inf))]
+    nodes, weights = np.polynomial.legendre.leggauss(GAUSS_POINTS)
+    cuts = sorted({0.0, 0.8, 1.0, 1.3, 4.0, *(c for c in (1.0 - 8.0 * sigma_a,
+                                                          1.0 + 8.0 * sigma_b)
+                                              if 0.0 < c < 4.0)})
+    parts = []
+    for a, b in itertools.pairwise(cuts):
+        x = 0.5 * (b - a) * nodes + 0.5 * (a + b)
+        parts.append(0.5 * (b - a) * float(weights @ _jonswap_shape(x, gamma, sigma_a,
+                                                                    sigma_b)))
+    t = 0.5 * nodes + 0.5  # x = 4 / t for t in (0, 1]: dx = 4 / t^2 dt
+    parts.append(0.5 * float(weights @ (_jonswap_shape(4.0 / t, gamma, sigma_a, sigma_b)
+                                        * 4.0 / t**2)))
     return (1.0 / 16.0) / math.fsum(parts)
 
 
@@ -151,6 +165,23 @@ def spectral_moment(omega: np.ndarray, s: np.ndarray, n: int = 0) -> float:
     return float(np.trapezoid(omega**n * np.asarray(s, dtype=float), omega))
 
 
+def cumulative_trapezoid(y: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Running trapezoidal integral of ``y`` over increasing ``x``, starting at 0 (the same
+    arithmetic as ``scipy.integrate.cumulative_trapezoid(y, x, initial=0)``, without loading
+    scipy.integrate, which brings scipy.optimize and scipy.sparse: half a second).
+
+    Parameters
+    ----------
+    y : ndarray
+        Integrand at ``x`` [any unit].
+    x : ndarray
+        Increasing abscissae [any unit], as long as ``y``.
+    """
+    y = np.asarray(y, dtype=float)
+    x = np.asarray(x, dtype=float)
+    return np.concatenate([[0.0], np.cumsum(np.diff(x) * (y[1:] + y[:-1]) / 2.0)])
+
+
 def energy_band(hs: float, tp: float, gamma: float | None = None,
                 tail: float = 1e-3) -> tuple[float, float]:
     """Frequencies ``(w_lo, w_hi)`` [rad/s] leaving ``tail`` of m0 below and above.
@@ -161,9 +192,7 @@ def energy_band(hs: float, tp: float, gamma: float | None = None,
         gamma = dnv_gamma(hs, tp) if hs > 0 else 1.0
     x = np.concatenate([np.linspace(0.2, 1.5, 4000), np.geomspace(1.5, 60.0, 4000)[1:]])
     f = _jonswap_shape(x, float(gamma), SIGMA_A, SIGMA_B)
-    from scipy import integrate
-
-    cum = integrate.cumulative_trapezoid(f, x, initial=0.0)
+    cum = cumulative_trapezoid(f, x)
     # the part above x = 60 is (5/16)/(4 * 60^4) of the PM-like tail: add it to the total
     total = cum[-1] + 5.0 / 64.0 * 60.0**-4
     lo = float(np.interp(tail * total, cum, x))
