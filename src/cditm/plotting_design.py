@@ -169,5 +169,9 @@ def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
     fig.suptitle("What it takes: peak crane-frame swing reduction against the largest tagline "
                  "tension (non-dominated designs per law; dashed: the paper's 76 %)",
                  fontsize=9)
-    fig.tight_layout()
+    # fixed margins [in] (y label and ticks, the legend right of the panels, the titles):
+    # tight_layout would draw every text once more to measure it, a quarter of the figure
+    width, height = fig.get_figwidth(), fig.get_figheight()
+    fig.subplots_adjust(left=0.7 / width, right=1.0 - 1.9 / width, bottom=0.55 / height,
+                        top=1.0 - 0.75 / height, wspace=0.06, hspace=0.22)
     return save_figure(fig, path, dpi=110, option="figure")
