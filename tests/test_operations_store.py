@@ -63,6 +63,22 @@ def test_run_reuse_and_rejudge(tmp_path, capsys):
     assert not all(c["pass"] for c in res2["cells"])
 
 
+def test_cases_that_stop_early_fail_their_cells_and_exit_3(tmp_path, capsys):
+    # a 25 m sea at scale 10 swings the payload over the top within seconds: every case
+    # stops; the files are written (the cells fail) and the exit code says so, as sweep's
+    out = tmp_path / "o"
+    code, text, err = _run(capsys, "operability", "--hs", "25", "--tp", "6", "--seeds", "1",
+                           "--duration", "30", "--froude-scale", "10", "--no-plot",
+                           "--out-dir", str(out), "--json")
+    assert code == 3, err
+    res = json.loads(text)
+    assert res["cases_not_finished"] == res["cases_total"] > 0
+    assert not any(c["pass"] for c in res["cells"])
+    assert "did not finish" in err and "85 deg" in err
+    for name in ("operability.csv", "operability_limits.csv", "operability.nc"):
+        assert (out / name).is_file()
+
+
 @pytest.mark.parametrize("argv, words", [
     (["--hs", "", "--tp", "7"], ["--hs", "empty"]),
     (["--hs", "0,1", "--tp", "7"], ["--hs", "0.0", "> 0 m"]),

@@ -19,6 +19,7 @@ from typing import Any
 
 from cditm.cli.common import (
     EXIT_INTERRUPTED,
+    EXIT_STOPPED,
     add_mechanism_option,
     command_help,
     count,
@@ -45,6 +46,8 @@ def register(sub: Any) -> None:
                            "(limiting Hs), operability.nc, operability.png (heat maps), "
                            "workability.csv (with --scatter); the store STORE/cases.sqlite "
                            "(default OUT_DIR/store), every finished case committed at once",
+                           stopped="a case stopped early or failed: its cell fails, every file "
+                                   "is written, and a warning names the first such case",
                            interrupted="interrupted (Ctrl-C): the finished cases stay in the "
                                        "store; --resume continues"))
     g = p.add_argument_group("grid (full-scale sea states)")
@@ -274,6 +277,7 @@ def cmd_operability(args: argparse.Namespace) -> int:
     if failed:
         print(f"cditm: warning: {len(failed)} case(s) did not finish (their cells fail); first: "
               f"{failed[0].message}", file=sys.stderr)
+        return EXIT_STOPPED  # as sweep: a grid whose cases all failed no longer reads as ok
     return 0
 
 
