@@ -9,7 +9,9 @@ compiles or loads its cache that is often a ``ctypes`` callback of llvmlite. Pyt
 an exception leave a callback: it prints "Exception ignored ..." with a traceback and goes on,
 and the Ctrl-C would be lost. :func:`redeliver_interrupts` catches those and raises the same
 interrupt again in the main thread a moment later, where the command's clean-up handles it.
-Once the command has returned, Ctrl-C no longer changes its outcome.
+Once the command has returned, Ctrl-C no longer changes its outcome. SIGTERM while cditm
+loads, before the command's own handler exists, is answered the same way: ``cditm:
+terminated`` and 143 (nothing has been written yet).
 """
 
 import signal
@@ -17,6 +19,15 @@ import sys
 import threading
 
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
+
+
+class TerminatedWhileLoading(BaseException):
+    """SIGTERM before :mod:`cditm.cli` installed its handler (raised by :func:`_on_sigterm`)."""
+
+
+def _on_sigterm(signum, frame) -> None:
+    raise TerminatedWhileLoading(signum)
 REDELIVERY_DELAY = 0.01  # [s] long enough for the callback to return to C first
 
 
@@ -35,7 +46,9 @@ def redeliver_interrupts(unraisable) -> None:
     """
     exc_type = unraisable.exc_type
     errors = sys.modules.get("cditm.errors")
-    interrupts = (KeyboardInterrupt,) if errors is None else (KeyboardInterrupt, errors.Terminated)
+    interrupts: tuple[type, ...] = (KeyboardInterrupt, TerminatedWhileLoading)
+    if errors is not None:
+        interrupts += (errors.Terminated,)
     if isinstance(exc_type, type) and issubclass(exc_type, interrupts):
         threading.Timer(REDELIVERY_DELAY, _raise_in_main, args=(exc_type,)).start()
         return
@@ -45,6 +58,7 @@ def redeliver_interrupts(unraisable) -> None:
 def main() -> int:
     """Run ``cditm`` with the command-line arguments; the exit code."""
     sys.unraisablehook = redeliver_interrupts
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)  # until the command sets its own
     try:
         from cditm.cli import main as cli_main
 
@@ -52,6 +66,11 @@ def main() -> int:
     except KeyboardInterrupt:
         print("cditm: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except TerminatedWhileLoading:
+        print("cditm: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
     # the command is done and its files are written; Python's tear-down of numba's compiled
     # code takes a few tenths of a second, in which Ctrl-C would kill the process (-SIGINT)
     # and turn a finished command into a failed one

@@ -52,6 +52,22 @@ def test_ctrl_c_while_cditm_loads_is_one_line_and_130(tmp_path, after):
     assert no_temporary_files(tmp_path)
 
 
+def test_sigterm_while_cditm_loads_is_one_line_and_143(tmp_path):
+    # before the command installs its handler (imports: the first half second), SIGTERM ended
+    # the process with -15 and no word; the launcher answers it as the command would. The
+    # signal is sent from inside, 0.1 s after the launcher starts: while cditm loads
+    script = ("import os, signal, sys, threading, _cditm_console\n"
+              "sys.argv = ['cditm', 'simulate', '--t-end', '30', '--out', 'run.nc']\n"
+              "threading.Timer(0.1, os.kill, (os.getpid(), signal.SIGTERM)).start()\n"
+              "sys.exit(_cditm_console.main())\n")
+    proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120)
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 143, (proc.returncode, proc.stderr)
+    assert proc.stderr.strip().splitlines()[-1] == "cditm: terminated"
+    assert not (tmp_path / "run.nc").exists() and no_temporary_files(tmp_path)
+
+
 @pytest.fixture(scope="module")
 def old_sweep(tmp_path_factory):
     out = tmp_path_factory.mktemp("old") / "sweep"
