@@ -15,7 +15,7 @@ import pytest
 
 from cditm.cli import main
 from cditm.config import load_toml
-from cditm.design.optimize import STATE_FILE, Archive, optimize
+from cditm.design.optimize import PARTIAL_STATE_FILE, STATE_FILE, Archive, optimize
 from cditm.design.spec import OptimizeSpec, load_spec
 from cditm.settings import load_run_settings
 from cditm.simulate import simulate
@@ -105,7 +105,7 @@ def test_resume_after_sigkill_equals_uninterrupted(tmp_path):
     cmd = [sys.executable, "-m", "cditm", "optimize", str(path), "--out-dir", str(killed),
            "--workers", "1", "--no-progress", "--json"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
-    state = killed / STATE_FILE
+    state = killed / PARTIAL_STATE_FILE
     deadline = time.monotonic() + 120
     saved = 0
     while time.monotonic() < deadline and proc.poll() is None:
@@ -132,7 +132,8 @@ def test_resume_after_sigkill_equals_uninterrupted(tmp_path):
     assert resumed["best"] == full["best"]
     assert resumed["objectives"] == full["objectives"]
     assert resumed["evaluations"] == full["evaluations"]
-    final = Archive.load(state, spec.fingerprint())
+    assert not state.exists()  # the complete archive is written with the result
+    final = Archive.load(killed / STATE_FILE, spec.fingerprint())
     for b1, b2 in zip(final.batches, whole.archive.batches, strict=True):
         assert np.array_equal(b1.x, b2.x) and np.array_equal(b1.objectives, b2.objectives,
                                                              equal_nan=True)
@@ -176,3 +177,65 @@ def test_no_feasible_design_exits_3(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "no feasible design" in err
     assert not (tmp_path / "o" / "best.toml").exists()
+
+
+def _folder(path: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(path)): p.read_bytes() for p in sorted(path.rglob("*"))
+            if p.is_file()}
+
+
+def test_an_interrupted_search_keeps_the_earlier_result_and_resumes(tmp_path, capsys,
+                                                                   monkeypatch):
+    # a new search started (without --resume) into a folder holding a finished one, then
+    # interrupted: its generations go to state.partial.npz and the earlier best.toml,
+    # result.json, pareto.png and state.npz stay as they were (they were mixed with the new
+    # state before); --resume then finishes the new search as if never interrupted
+    out = tmp_path / "o"
+    first = _spec(tmp_path, KNOWN.replace("GENERATIONS", "2"), "a.toml")
+    assert main(["optimize", str(first), "--out-dir", str(out), "--no-progress"]) == 0
+    before = _folder(out)
+    assert set(before) == {"best.toml", "pareto.png", "result.json", STATE_FILE}
+    second = _spec(tmp_path, KNOWN.replace("GENERATIONS", "4").replace("seed = 7", "seed = 8"),
+                   "b.toml")
+    from cditm.design.evaluate import Evaluator
+
+    real = Evaluator.evaluate
+    calls = []
+
+    def interrupted_at_the_third(self, x):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(self, x)
+
+    monkeypatch.setattr(Evaluator, "evaluate", interrupted_at_the_third)
+    assert main(["optimize", str(second), "--out-dir", str(out), "--no-progress"]) == 130
+    assert "state.partial.npz" in capsys.readouterr().err
+    after = _folder(out)
+    assert {k: v for k, v in after.items() if k != PARTIAL_STATE_FILE} == before
+    spec = load_spec(second)
+    assert len(Archive.load(out / PARTIAL_STATE_FILE, spec.fingerprint()).batches) == 2
+    monkeypatch.setattr(Evaluator, "evaluate", real)
+    assert main(["optimize", str(second), "--out-dir", str(out), "--resume", "--no-progress",
+                 "--json"]) == 0
+    resumed = json.loads((out / "result.json").read_text())
+    assert resumed["replayed_generations"] == 2 and not (out / PARTIAL_STATE_FILE).exists()
+    whole = optimize(spec, None, workers=1).as_dict()
+    assert resumed["best"] == whole["best"] and resumed["objectives"] == whole["objectives"]
+    assert len(Archive.load(out / STATE_FILE, spec.fingerprint()).batches) == 5
+
+
+def test_a_result_without_a_front_removes_the_earlier_front(tmp_path, capsys):
+    # an NSGA-II search leaves pareto/; a single-objective one into the same folder has none:
+    # the earlier front's points must not stay beside the new result
+    two = KNOWN.replace("GENERATIONS", "2").replace(
+        '[[constraints]]', '[[objectives]]\nmetric = "max_tension"\n\n[[constraints]]').replace(
+        "[algorithm]", '[algorithm]\nmethod = "nsga2"').replace("popsize = 10", "popsize = 12")
+    out = tmp_path / "o"
+    nsga = _spec(tmp_path, two, "n.toml")
+    assert main(["optimize", str(nsga), "--out-dir", str(out), "--no-progress"]) == 0
+    assert list((out / "pareto").glob("point_*.toml"))
+    de = _spec(tmp_path, KNOWN.replace("GENERATIONS", "2"), "d.toml")
+    assert main(["optimize", str(de), "--out-dir", str(out), "--no-progress"]) == 0
+    assert not (out / "pareto").exists()
+    assert set(_folder(out)) == {"best.toml", "pareto.png", "result.json", STATE_FILE}

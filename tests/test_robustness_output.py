@@ -427,3 +427,19 @@ def test_an_interrupted_compare_keeps_both_earlier_figures(capsys, tmp_path, mon
     for path, data in old.items():
         assert path.read_bytes() == data, path
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.png", "r.png"]
+
+
+def test_a_staged_subfolder_replaces_the_old_one_whole(tmp_path):
+    from cditm.output import atomic_folder_files
+
+    (tmp_path / "pareto").mkdir()
+    for k in range(3):
+        (tmp_path / "pareto" / f"point_{k:03d}.toml").write_text("old")
+    (tmp_path / "keep.txt").write_text("kept")
+    with atomic_folder_files(tmp_path) as stage:
+        (stage / "pareto").mkdir()
+        (stage / "pareto" / "point_000.toml").write_text("new")
+        (stage / "result.json").write_text("{}")
+    assert sorted(p.name for p in (tmp_path / "pareto").iterdir()) == ["point_000.toml"]
+    assert (tmp_path / "pareto" / "point_000.toml").read_text() == "new"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt", "pareto", "result.json"]

@@ -203,6 +203,14 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
         raise
 
 
+def _replace_folder(new: Path, target: Path, stage: Path) -> None:
+    """Put folder ``new`` at ``target``; an old folder there is moved aside into ``stage``
+    first (removed with it), so the two never mix."""
+    if target.is_dir() and not target.is_symlink():
+        os.replace(target, stage / f"{TEMP_PREFIX}old-{target.name}")
+    os.replace(new, target)
+
+
 @contextlib.contextmanager
 def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
     """Yield a staging folder inside ``folder``; on success move its files into ``folder``.
@@ -210,7 +218,8 @@ def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
     For a set of files that belong together (a report and its figures): until every one is
     written, nothing in ``folder`` changes; on an error or interrupt the staging folder is
     removed and ``folder`` is left as it was. Each file is then renamed into place (keeping
-    the mode of a file it replaces).
+    the mode of a file it replaces). A sub-folder of the stage replaces the one of that name
+    as a whole: none of the old one's files stays beside the new ones.
     """
     folder = Path(folder)
     remove_stale_temps(folder)
@@ -222,6 +231,9 @@ def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
         yield stage
         for item in sorted(stage.iterdir()):
             target = folder / item.name
+            if item.is_dir():
+                _replace_folder(item, target, stage)
+                continue
             os.chmod(item, _new_mode(target))
             os.replace(item, target)
     except OSError as exc:  # name the file the user will look for, not the staging folder

@@ -21,11 +21,13 @@ def register(sub: Any) -> None:
                             "--json"],
                            "DIR/best.toml (the best design with its [run] section), "
                            "DIR/pareto/point_NNN.toml (NSGA-II), DIR/pareto.png, "
-                           "DIR/result.json and DIR/state.npz (the saved generations), each "
-                           "written atomically",
+                           "DIR/result.json and DIR/state.npz (every generation), moved in "
+                           "together once all are written; while the search runs, its "
+                           "generations are saved in DIR/state.partial.npz",
                            stopped="no feasible design was found (the closest is named)",
                            interrupted="interrupted (Ctrl-C); the finished generations stay "
-                                       "in DIR/state.npz: continue with --resume"))
+                                       "in DIR/state.partial.npz and an earlier result in DIR "
+                                       "as it was: continue with --resume"))
     p.add_argument("spec", metavar="SPEC.toml", help="the optimisation spec (cditm.design.spec)")
     p.add_argument("--out-dir", default="optimize", metavar="DIR",
                    help="folder of best.toml, pareto/, pareto.png, result.json and the saved "
@@ -69,23 +71,28 @@ def register(sub: Any) -> None:
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
-    from cditm.design.optimize import optimize, write_outputs
+    from cditm.design.optimize import (
+        PARTIAL_STATE_FILE,
+        optimize,
+        saved_state,
+        write_outputs,
+    )
     from cditm.design.spec import load_spec
     from cditm.studies.sweep import prepare_out_dir
 
     spec = load_spec(args.spec)
     out_dir = Path(args.out_dir)
-    if args.resume and not (out_dir / "state.npz").exists():
+    if args.resume and saved_state(out_dir) is None:
         print(f"cditm: warning: --resume: no saved state in {out_dir}; starting afresh",
               file=sys.stderr)
     prepare_out_dir(str(out_dir), "--out-dir")
-    interrupted = False
     try:
         outcome = optimize(spec, out_dir, resume=args.resume, workers=args.workers,
                            progress=args.progress)
     except KeyboardInterrupt:
-        print(f"cditm: interrupted; the finished generations are saved in {out_dir}; "
-              f"continue with --resume", file=sys.stderr)
+        print(f"cditm: interrupted; the finished generations are saved in "
+              f"{out_dir / PARTIAL_STATE_FILE} (an earlier result in {out_dir} is left as it "
+              f"was); continue with --resume", file=sys.stderr)
         return 130
     result = write_outputs(outcome, out_dir)
     if args.json:
@@ -95,7 +102,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     if not result["feasible"]:
         print(f"cditm: {result['message']}", file=sys.stderr)
         return EXIT_STOPPED
-    return 1 if interrupted else 0
+    return 0
 
 
 def format_result(r: dict[str, Any]) -> str:

@@ -11,7 +11,10 @@ genetic algorithms", Comput. Methods Appl. Mech. Eng. 186, 2000). Several object
 NSGA-II Pareto front of :mod:`cditm.design.pareto`.
 
 Resume. After each finished generation the archive of every generation evaluated so far is
-written atomically (``DIR/state.npz``, with the spec's fingerprint). The runs are
+written atomically (``DIR/state.partial.npz``, with the spec's fingerprint); the complete
+search's archive becomes ``DIR/state.npz`` with the result files, written as one set by
+:func:`write_outputs`, so an interrupted search never leaves its state beside an earlier
+search's result. The runs are
 deterministic and the optimiser is seeded, so ``--resume`` re-runs the optimiser from its seed
 and answers every generation in the archive from it, without simulating, until it reaches the
 first generation not in it: the resumed search is the uninterrupted one, generation for
@@ -35,7 +38,8 @@ from cditm.design.spec import OptimizeSpec
 from cditm.errors import ConfigError
 
 PENALTY = 1e12
-STATE_FILE = "state.npz"
+STATE_FILE = "state.npz"  # the archive of a complete search, beside its result
+PARTIAL_STATE_FILE = "state.partial.npz"  # the archive while the search runs
 STATE_VERSION = 1
 
 
@@ -259,20 +263,23 @@ class Outcome:
 def optimize(spec: OptimizeSpec, out_dir: str | Path | None = None, *, resume: bool = False,
              workers: int | None = None, progress: bool | None = None,
              backend: str = "threads") -> Outcome:
-    """Run the search of ``spec``; with ``out_dir`` the state is saved there each generation.
+    """Run the search of ``spec``; with ``out_dir`` the state is saved there each generation
+    (``PARTIAL_STATE_FILE``; :func:`write_outputs` then writes the result with the complete
+    archive as ``STATE_FILE``).
 
-    ``resume`` continues from ``out_dir``'s saved state (module docstring); without a saved
-    state it starts afresh.
+    ``resume`` continues from ``out_dir``'s saved state (:func:`saved_state`, module
+    docstring); without a saved state it starts afresh.
     """
     started = time.perf_counter()
     evaluator = Evaluator(spec, workers=workers, backend=backend)
     state_path = None
     if out_dir is not None:
         Path(out_dir).mkdir(parents=True, exist_ok=True)
-        state_path = Path(out_dir) / STATE_FILE
+        state_path = Path(out_dir) / PARTIAL_STATE_FILE
     archive = Archive(spec.fingerprint())
-    if resume and state_path is not None and state_path.exists():
-        archive = Archive.load(state_path, archive.fingerprint)
+    saved = saved_state(out_dir) if resume and out_dir is not None else None
+    if saved is not None:
+        archive = Archive.load(saved, archive.fingerprint)
     bar = progress_bar(generations_total(spec), progress, unit="gen", desc="cditm optimize")
     replay = Replay(evaluator, archive, state_path, bar)
     try:
@@ -288,6 +295,15 @@ def optimize(spec: OptimizeSpec, out_dir: str | Path | None = None, *, resume: b
             bar.close()
     return Outcome(spec, evaluator, archive, time.perf_counter() - started, replay.replayed,
                    front)
+
+
+def saved_state(out_dir: str | Path) -> Path | None:
+    """The state ``--resume`` continues in ``out_dir``: an unfinished search's
+    (``PARTIAL_STATE_FILE``), else a finished one's (``STATE_FILE``); None without either."""
+    for name in (PARTIAL_STATE_FILE, STATE_FILE):
+        if (Path(out_dir) / name).exists():
+            return Path(out_dir) / name
+    return None
 
 
 def run_settings(spec: OptimizeSpec) -> dict[str, Any]:
@@ -323,38 +339,51 @@ def _design_comments(outcome: Outcome, d: dict[str, Any], title: str) -> list[st
 
 
 def write_outputs(outcome: Outcome, out_dir: str | Path) -> dict[str, Any]:
-    """Write ``best.toml``, the Pareto points, ``result.json`` and the figure to ``out_dir``."""
+    """Write ``best.toml``, the Pareto points, ``result.json``, the figure and the complete
+    archive (``STATE_FILE``) to ``out_dir``, as one set.
+
+    They are written beside ``out_dir`` first and moved in together (the Pareto folder as a
+    whole): an interrupt leaves the earlier set as it was. Files of an earlier result that
+    this one has not (``best.toml`` of a search with no feasible design, ``pareto/``) are
+    removed, and so is the unfinished search's ``PARTIAL_STATE_FILE``.
+    """
+    import shutil
+
     from cditm.design.tomlio import write_config_toml
-    from cditm.output import write_text
+    from cditm.output import atomic_folder_files, write_text
+    from cditm.plotting_design import plot_search
+    from cditm.results import json_ready
 
     out_dir = Path(out_dir)
     spec = outcome.spec
-    files: list[str] = []
     result = outcome.as_dict()
     best = outcome.best
-    if best is not None:
-        d = outcome.design_dict(best)
-        cfg = spec.design(outcome.archive.batches[best[0]].x[best[1]])
-        path = write_config_toml(out_dir / "best.toml", cfg, run_settings(spec),
-                                 _design_comments(outcome, d, "cditm optimize: best design"))
-        files.append(str(path))
-    if outcome.pareto:
-        folder = out_dir / "pareto"
-        folder.mkdir(exist_ok=True)
-        for k, where in enumerate(outcome.pareto):
-            d = outcome.design_dict(where)
-            cfg = spec.design(outcome.archive.batches[where[0]].x[where[1]])
-            path = write_config_toml(folder / f"point_{k:03d}.toml", cfg, run_settings(spec),
-                                     _design_comments(outcome, d,
-                                                      f"cditm optimize: Pareto point {k}"))
-            files.append(str(path))
-    from cditm.plotting_design import plot_search
-
-    files.append(str(plot_search(outcome, out_dir / "pareto.png")))
-    result["files"] = files
-    from cditm.results import json_ready
-
-    write_text(out_dir / "result.json", json.dumps(json_ready(result), indent=2,
-                                                   allow_nan=False) + "\n")
-    files.append(str(out_dir / "result.json"))
+    with atomic_folder_files(out_dir) as stage:
+        written: list[Path] = []
+        if best is not None:
+            d = outcome.design_dict(best)
+            cfg = spec.design(outcome.archive.batches[best[0]].x[best[1]])
+            written.append(write_config_toml(
+                stage / "best.toml", cfg, run_settings(spec),
+                _design_comments(outcome, d, "cditm optimize: best design")))
+        if outcome.pareto:
+            (stage / "pareto").mkdir()
+            for k, where in enumerate(outcome.pareto):
+                d = outcome.design_dict(where)
+                cfg = spec.design(outcome.archive.batches[where[0]].x[where[1]])
+                written.append(write_config_toml(
+                    stage / "pareto" / f"point_{k:03d}.toml", cfg, run_settings(spec),
+                    _design_comments(outcome, d, f"cditm optimize: Pareto point {k}")))
+        written.append(plot_search(outcome, stage / "pareto.png"))
+        files = [str(out_dir / Path(w).relative_to(stage)) for w in written]
+        result["files"] = files
+        write_text(stage / "result.json", json.dumps(json_ready(result), indent=2,
+                                                     allow_nan=False) + "\n")
+        files.append(str(out_dir / "result.json"))
+        outcome.archive.save(stage / STATE_FILE)
+    if best is None:
+        (out_dir / "best.toml").unlink(missing_ok=True)
+    if not outcome.pareto:
+        shutil.rmtree(out_dir / "pareto", ignore_errors=True)
+    (out_dir / PARTIAL_STATE_FILE).unlink(missing_ok=True)
     return result
