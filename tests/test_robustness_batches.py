@@ -111,7 +111,17 @@ def test_a_sweep_failing_while_its_files_are_written_leaves_the_old_set(
     rc, _, err = run(capsys, "sweep", "F1s=30,40,50", "--t-end", "0.5", "--workers", "1",
                      "--out-dir", str(out))
     assert rc == 130 and "Traceback" not in err
-    assert snapshot(out) == before  # no new table beside the old figure, no staging folder
+    after = snapshot(out)
+    # no new table beside the old figure, no staging folder; and the cases, which all
+    # finished, are kept as the partial set instead of being lost
+    assert {k: v for k, v in after.items() if ".partial." not in k} == before
+    assert sorted(set(after) - set(before)) == ["sweep.partial.csv", "sweep.partial.nc"]
+    assert "interrupted while writing: all 3 case(s) finished" in err, err
+    assert err.strip().count("\n") == 0
+    table = [ln for ln in (out / "sweep.partial.csv").read_text().splitlines()
+             if ln and not ln.startswith("#")]
+    status = table[0].split(",").index("status")
+    assert [row.split(",")[status] for row in table[1:]] == ["0", "0", "0"]
 
 
 # --------------------------------------------------------------------------- paper

@@ -181,9 +181,22 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         print(f"cditm: interrupted before any case finished: nothing written{kept}",
               file=sys.stderr)
         return EXIT_INTERRUPTED
-    header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
-                                      plot=not args.no_plot, partial=interrupted,
-                                      scenario=_sweep_scenario(config, excitation, swept))
+    scenario = _sweep_scenario(config, excitation, swept)
+    try:
+        header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
+                                          plot=not args.no_plot, partial=interrupted,
+                                          scenario=scenario)
+    except KeyboardInterrupt:
+        if interrupted:
+            raise
+        # Ctrl-C while the complete set was written: nothing of it is in place; the cases
+        # all finished, so they are kept as the partial set (a table and a dataset, quick)
+        # rather than lost
+        header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end, plot=False,
+                                          partial=True, scenario=scenario)
+        print(f"cditm: interrupted while writing: all {status.size} case(s) finished and "
+              f"are in {' and '.join(files)}{kept}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     if args.json:
         print_json({"header": header, "rows": rows, "files": files,
                     "interrupted": interrupted})
