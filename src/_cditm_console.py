@@ -14,11 +14,19 @@ loads, before the command's own handler exists, is answered the same way: ``cdit
 terminated`` and 143 (nothing has been written yet).
 """
 
+import os
 import signal
 import sys
 import threading
 
 EXIT_INTERRUPTED = 130
+#: Thread pools of the BLAS libraries NumPy and SciPy may use. cditm runs its cases in parallel
+#: itself (threads, processes, Dask) and draws figures in processes, on matrices of a dozen
+#: rows: BLAS threads only oversubscribe the cores and spin (``cditm paper`` spent 0.75 s of
+#: its 10 s of CPU in OpenBLAS's thread server). Dask's nanny sets the same for its workers.
+#: Set before NumPy loads; a value the user set is kept.
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OMP_NUM_THREADS",
+                         "VECLIB_MAXIMUM_THREADS")
 EXIT_TERMINATED = 143
 
 
@@ -58,6 +66,8 @@ def redeliver_interrupts(unraisable) -> None:
 def main() -> int:
     """Run ``cditm`` with the command-line arguments; the exit code."""
     sys.unraisablehook = redeliver_interrupts
+    for name in BLAS_THREAD_VARIABLES:
+        os.environ.setdefault(name, "1")
     previous = signal.signal(signal.SIGTERM, _on_sigterm)  # until the command sets its own
     try:
         from cditm.cli import main as cli_main

@@ -179,3 +179,25 @@ def test_sigterm_sent_to_the_process_and_its_group_is_one_request(tmp_path):
     assert err.strip().splitlines()[-1] == "cditm: terminated", err
     assert "Traceback" not in err
     assert no_temporary_files(tmp_path)
+
+
+def test_the_launcher_runs_blas_single_threaded_unless_told_otherwise(tmp_path):
+    # cditm parallelises over cases and figures itself: OpenBLAS's own threads spun for 0.75 s
+    # of the paper report's 10 s of CPU. The launcher sets the pools to 1 before NumPy loads;
+    # a user's setting wins
+    script = ("import os, sys, _cditm_console\n"
+              "sys.argv = ['cditm', 'params']\n"
+              "sys.stdout = open(os.devnull, 'w')\n"
+              "code = _cditm_console.main()\n"
+              "import numpy\n"
+              "print(os.environ['OPENBLAS_NUM_THREADS'], os.environ['OMP_NUM_THREADS'],"
+              " file=sys.stderr)\n"
+              "sys.exit(code)\n")
+    env = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
+    proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120, env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.split() == ["1", "1"]
+    proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120, env={**env, "OPENBLAS_NUM_THREADS": "3"})
+    assert proc.stderr.split() == ["3", "1"]
