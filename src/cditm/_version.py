@@ -1,8 +1,8 @@
-"""The package version, at the bottom layer (importing it runs nothing else of cditm)."""
+"""The package version, at the bottom layer (importing it runs nothing else of cditm).
 
-from importlib.metadata import PackageNotFoundError, version
+The one place the version is written: ``pyproject.toml`` reads it from here when the package
+is built, so a running cditm need not ask ``importlib.metadata`` (which scans the installed
+distributions: 45 ms of every command's start-up).
+"""
 
-try:
-    __version__ = version("cditm")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0.0.0+unknown"
+__version__ = "0.1.0"
