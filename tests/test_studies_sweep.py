@@ -347,3 +347,19 @@ def test_a_complete_sweep_removes_what_an_interrupted_one_left(capsys, tmp_path,
     assert main(argv) == 0
     assert sorted(p.name for p in out.iterdir()) == ["sweep.csv", "sweep.nc"]
     capsys.readouterr()
+
+
+def test_a_sweep_of_many_lines_of_several_laws_draws_its_figure(capsys, tmp_path):
+    # the delta1 figure has a line per F1s value and law, 2 x 117: the colours ran out of
+    # spare colours after 100 (StopIteration: a traceback, and every computed case lost)
+    out = tmp_path / "s"
+    rc = main(["sweep", "F1s=25:54:0.25", "delta1=5,10", "--laws", "none,damping",
+               "--t-end", "0.2", "--workers", "2", "--out-dir", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 0, err
+    assert (out / "sweep_delta1.png").stat().st_size > 0
+    from cditm.plotting import law_colours
+
+    colours = law_colours([f"law=damping, F1s={k}" for k in range(300)])
+    assert len(colours) == 300 and colours["law=damping, F1s=0"] == cditm.plotting.LAW_COLOURS[
+        "damping"]

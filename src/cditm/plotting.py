@@ -8,6 +8,7 @@ and colours each law the same in every panel (:data:`LAW_COLOURS`, :func:`law_co
 from __future__ import annotations
 
 import functools
+import itertools
 import re
 from pathlib import Path
 from typing import Any
@@ -142,7 +143,7 @@ def law_colours(labels: Any) -> dict[str, str]:
     """One colour per label: its law's (:data:`LAW_COLOURS`), a spare one for a label naming
     no law or a law already taken by an earlier label."""
     out: dict[str, str] = {}
-    spare = iter(SPARE_COLOURS * 10)
+    spare = itertools.cycle(SPARE_COLOURS)  # any number of labels (a sweep of 2 x 117 lines)
     used: set[str] = set()
     for label in labels:
         law = law_of(label)
