@@ -363,3 +363,16 @@ def test_a_sweep_of_many_lines_of_several_laws_draws_its_figure(capsys, tmp_path
     colours = law_colours([f"law=damping, F1s={k}" for k in range(300)])
     assert len(colours) == 300 and colours["law=damping, F1s=0"] == cditm.plotting.LAW_COLOURS[
         "damping"]
+
+
+def test_many_equal_lines_get_one_short_label_and_many_laws_one_entry_each():
+    from cditm.plotting import merge_labels
+    from cditm.studies.plotting import _legend_per_law
+
+    label = merge_labels([f"law=none, F1s={v}" for v in range(25, 142)])
+    assert label == "law=none (equal for F1s=25, 26, ..., 141 (117 values))"
+    labels = [f"law={law}, F1s={v}" for law in ("none", "damping") for v in range(20)]
+    handles, out = _legend_per_law(list(range(40)), labels)
+    assert handles == [19, 39]
+    assert out == ["law=none, F1s=0 ... law=none, F1s=19: 20 lines, lighter to darker",
+                   "law=damping, F1s=0 ... law=damping, F1s=19: 20 lines, lighter to darker"]

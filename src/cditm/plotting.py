@@ -182,8 +182,17 @@ def merge_labels(labels: list[str]) -> str:
     same = [k for k in keys if len({p[k] for p in pairs}) == 1]
     differ = [k for k in keys if k not in same]
     head = ", ".join(f"{k}={pairs[0][k]}" for k in same)
-    tail = "; ".join(f"{k}=" + ", ".join(dict.fromkeys(p[k] for p in pairs)) for k in differ)
+    tail = "; ".join(f"{k}=" + _value_list(list(dict.fromkeys(p[k] for p in pairs)))
+                     for k in differ)
     return f"{head} (equal for {tail})" if head else f"equal for {tail}"
+
+
+def _value_list(values: list[str], most: int = 4) -> str:
+    """``a, b, c`` of a few values; ``a, b, ... z (n values)`` of many (a legend entry
+    stays one short line)."""
+    if len(values) <= most:
+        return ", ".join(values)
+    return f"{values[0]}, {values[1]}, ..., {values[-1]} ({len(values)} values)"
 
 
 def _key_values(labels: list[str]) -> list[dict[str, str]] | None:

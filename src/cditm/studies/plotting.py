@@ -307,6 +307,8 @@ def _sweep_legend(fig: Any, axes: np.ndarray) -> float:
     handles, labels = axes[0, 0].get_legend_handles_labels()
     if not handles:
         return 0.0
+    if len(handles) > MAX_LEGEND_LINES:  # many lines of several laws: an entry per law
+        handles, labels = _legend_per_law(handles, labels)
     width = fig.get_figwidth() - 2 * EDGE_IN
     for ncol in range(min(len(handles), 4), 0, -1):
         legend = fig.legend(handles, labels, loc="lower center", fontsize=7, ncol=ncol,
@@ -316,6 +318,22 @@ def _sweep_legend(fig: Any, axes: np.ndarray) -> float:
             return h
         legend.remove()
     return 0.0  # pragma: no cover - the loop always returns
+
+
+def _legend_per_law(handles: list[Any], labels: list[str]) -> tuple[list[Any], list[str]]:
+    """One legend entry per law (and line style) of many lines: its darkest line (the law's
+    own colour) labelled with the first and last of its lines and their number."""
+    groups: dict[tuple[Any, str], list[int]] = {}
+    for k, label in enumerate(labels):
+        style = next((s for s in (" (crane frame)", " (inertial)") if label.endswith(s)), "")
+        groups.setdefault((law_of(label) or label, style), []).append(k)
+    out_h, out_l = [], []
+    for (_, style), ks in groups.items():
+        first, last = (labels[k].removesuffix(style) for k in (ks[0], ks[-1]))
+        out_h.append(handles[ks[-1]])
+        out_l.append(labels[ks[0]] if len(ks) == 1 else
+                     f"{first} ... {last}{style}: {len(ks)} lines, lighter to darker")
+    return out_h, out_l
 
 
 def _sweep_colorbar(fig: Any, lines: Sequence[tuple[str, Any]], colours: list[Any],
