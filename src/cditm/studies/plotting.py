@@ -57,6 +57,9 @@ def _save(fig: Any, path: str | Path, dpi: int = DPI) -> Path:
 #: Above this many lines a sweep figure colours them by a colormap with a colorbar
 #: instead of a legend (which would cover the axes).
 MAX_LEGEND_LINES = 8
+#: Above this many legend entries (8 rows of 4 columns) the lines of several laws get one
+#: entry per law (:func:`_legend_per_law`): hundreds would push the axes off the figure.
+MAX_LEGEND_ENTRIES = 32
 
 
 def _colorbar_ticks(n: int, most: int = 9) -> list[int]:
@@ -307,7 +310,7 @@ def _sweep_legend(fig: Any, axes: np.ndarray) -> float:
     handles, labels = axes[0, 0].get_legend_handles_labels()
     if not handles:
         return 0.0
-    if len(handles) > MAX_LEGEND_LINES:  # many lines of several laws: an entry per law
+    if len(handles) > MAX_LEGEND_ENTRIES:  # many lines of several laws: an entry per law
         handles, labels = _legend_per_law(handles, labels)
     width = fig.get_figwidth() - 2 * EDGE_IN
     for ncol in range(min(len(handles), 4), 0, -1):
