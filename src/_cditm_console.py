@@ -9,7 +9,7 @@ compiles or loads its cache that is often a ``ctypes`` callback of llvmlite. Pyt
 an exception leave a callback: it prints "Exception ignored ..." with a traceback and goes on,
 and the Ctrl-C would be lost. :func:`redeliver_interrupts` catches those and raises the same
 interrupt again in the main thread a moment later, where the command's clean-up handles it.
-Once the command has returned, Ctrl-C no longer changes its outcome. SIGTERM while cditm
+Once the command has returned, Ctrl-C and SIGTERM no longer change its outcome. SIGTERM while cditm
 loads, before the command's own handler exists, is answered the same way: ``cditm:
 terminated`` and 143 (nothing has been written yet).
 """
@@ -82,9 +82,10 @@ def main() -> int:
     finally:
         signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
     # the command is done and its files are written; Python's tear-down of numba's compiled
-    # code takes a few tenths of a second, in which Ctrl-C would kill the process (-SIGINT)
-    # and turn a finished command into a failed one
+    # code takes a few tenths of a second, in which Ctrl-C or SIGTERM would kill the process
+    # (-SIGINT, -SIGTERM, with no word) and turn a finished command into a failed one
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     return code
 
 

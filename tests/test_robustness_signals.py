@@ -135,12 +135,14 @@ def test_other_unraisable_errors_still_reach_pythons_hook(monkeypatch, capsys):
     assert "ValueError" in capsys.readouterr().err
 
 
-def test_ctrl_c_after_the_command_returned_keeps_its_exit_code(tmp_path):
-    # what a user's Ctrl-C does while Python tears down numba's compiled code after the run
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_a_signal_after_the_command_returned_keeps_its_exit_code(tmp_path, sig):
+    # what a user's Ctrl-C (or a supervisor's SIGTERM) does while Python tears down numba's
+    # compiled code after the run: SIGTERM there gave -15 and no word (a trial: 6 of 16)
     script = ("import os, signal, sys, time, _cditm_console\n"
               "sys.argv = ['cditm', 'simulate', '--t-end', '1']\n"
               "code = _cditm_console.main()\n"
-              "os.kill(os.getpid(), signal.SIGINT)\n"
+              f"os.kill(os.getpid(), signal.{sig})\n"
               "time.sleep(0.2)\n"
               "sys.exit(code)\n")
     proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
