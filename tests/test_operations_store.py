@@ -189,3 +189,18 @@ def test_sigkill_then_resume_gives_the_same_table_bit_for_bit(tmp_path, capsys):
     assert json.loads(text)["cells"] == res["cells"]
     for name in ("operability.csv", "operability_limits.csv", "operability.nc"):
         assert (out / name).read_bytes() == (tmp_path / "o2" / name).read_bytes(), name
+
+
+def test_sigterm_during_the_cases_is_one_line_and_143(tmp_path, capsys, monkeypatch):
+    # the store's line was printed, then the command's own "cditm: terminated" a second time
+    import cditm.operations.operability as op
+    from cditm.errors import Terminated
+
+    def terminated(*args, **kwargs):
+        raise Terminated(15)
+
+    monkeypatch.setattr(op, "run_cases", terminated)
+    code, _, err = _run(capsys, "operability", *SMALL, "--out-dir", str(tmp_path / "o"))
+    assert code == 143
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("cditm: terminated: 0 of 4 case(s)"), err

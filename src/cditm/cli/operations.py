@@ -20,6 +20,7 @@ from typing import Any
 from cditm.cli.common import (
     EXIT_INTERRUPTED,
     EXIT_STOPPED,
+    EXIT_TERMINATED,
     add_mechanism_option,
     command_help,
     count,
@@ -339,9 +340,7 @@ def _run_into_store(args: argparse.Namespace, spec: Any, store_dir: Path
             print(f"cditm: {what}: {n} of {len(spec.cases())} case(s) are in the store "
                   f"{store_dir}; continue with the same options and --resume",
                   file=sys.stderr)
-            if isinstance(exc, Terminated):
-                raise
-            return EXIT_INTERRUPTED
+            return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
         records = store.records()
     return reused, computed, records
 
