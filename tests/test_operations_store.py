@@ -203,4 +203,4 @@ def test_sigterm_during_the_cases_is_one_line_and_143(tmp_path, capsys, monkeypa
     code, _, err = _run(capsys, "operability", *SMALL, "--out-dir", str(tmp_path / "o"))
     assert code == 143
     lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("cditm: terminated: 0 of 4 case(s)"), err
+    assert len(lines) == 1 and lines[0].startswith("cditm: terminated: 0 of 8 case(s)"), err
