@@ -8,6 +8,7 @@ import os
 import re
 import signal
 import stat
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -26,7 +27,7 @@ from cditm.output import (
     write_text,
 )
 
-TEMP = re.compile(r"\.cditm-[A-Za-z0-9_]+\.part")
+TEMP = re.compile(r"\.cditm-[A-Za-z0-9_-]+\.part")
 
 
 def run(capsys, *argv: str) -> tuple[int, str, str]:
@@ -228,7 +229,8 @@ def test_temporary_names_are_short_and_cditms(tmp_path, monkeypatch):
     monkeypatch.setattr(os, "replace", spy)
     write_text(tmp_path / ("long" * 60 + ".md"), "x")
     (name,) = seen
-    assert TEMP.fullmatch(name) and len(name) <= 24 and is_temp_name(name)
+    assert TEMP.fullmatch(name) and len(name) <= 40 and is_temp_name(name)
+    assert f"{os.getpid()}-" in name  # the writer, for the clean-up after a kill
 
 
 # --------------------------------------------------------------------------- modes
@@ -310,6 +312,28 @@ def test_old_temporary_leftovers_are_removed_when_cditm_next_writes_there(tmp_pa
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == sorted([fresh.name, foreign.name, "out.md"])
     assert remove_stale_temps(tmp_path) == []
+
+
+def test_a_killed_writers_leftovers_go_at_once_a_live_ones_stay(tmp_path):
+    # a SIGKILL leaves the staging folder of a report or a search: the next run removed it
+    # only after an hour (a trial: 6 of 9 killed searches left one); a writer of this host
+    # that has ended is known to be gone at once
+    import subprocess
+
+    from cditm.output import _temp_prefix
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    prefix = _temp_prefix()
+    gone = tmp_path / f"{prefix.replace(str(os.getpid()), str(dead.pid))}abcd1234.part"
+    gone.mkdir()
+    (gone / "best.toml").write_text("x")
+    mine = tmp_path / f"{prefix}efgh5678.part"  # this process: a set being written now
+    mine.write_text("x")
+    alive = tmp_path / f"{prefix.replace(str(os.getpid()), str(os.getppid()))}ijkl9012.part"
+    alive.write_text("x")
+    assert remove_stale_temps(tmp_path) == [gone.name]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([mine.name, alive.name])
 
 
 def test_a_staged_folder_moves_in_whole_or_not_at_all(tmp_path):

@@ -8,10 +8,11 @@ first column is ``t``).
 
 Before any work, the commands check every output path (:func:`check_output_path`: extension,
 folder, that the folder can really be written) and that no output is also an input
-(:func:`check_distinct`). Temporary files are named ``.cditm-XXXXXXXX.part`` (short, whatever
-the target's name); one a killed process left behind is removed the next time cditm writes
-into that folder, once it is older than :data:`STALE_AGE_S`. Overwriting a file keeps its
-permission bits; a new file gets the usual ``0666 & ~umask``.
+(:func:`check_distinct`). Temporary files are named ``.cditm-HHHHPID-XXXXXXXX.part`` (short,
+whatever the target's name; HHHH the host, PID the writing process); one a killed process
+left behind is removed the next time cditm writes into that folder: at once if its writer ran
+on this host and has ended, else once it is older than :data:`STALE_AGE_S`. Overwriting a file
+keeps its permission bits; a new file gets the usual ``0666 & ~umask``.
 """
 
 from __future__ import annotations
@@ -19,11 +20,13 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import platform
 import re
 import shutil
 import stat
 import tempfile
 import time
+import zlib
 from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
@@ -38,12 +41,40 @@ TEMP_PREFIX = ".cditm-"
 TEMP_SUFFIX = ".part"
 #: A temporary file (or folder) of cditm's older than this [s] is a leftover of a killed run.
 STALE_AGE_S = 3600.0
-_TEMP_NAME = re.compile(r"\.cditm-[A-Za-z0-9_]{6,16}\.part")
+#: ``.cditm-`` then, since this version, the writer's host (4 hex digits) and process id and
+#: ``-``, then mkstemp's random part and ``.part``
+_TEMP_NAME = re.compile(r"\.cditm-(?:(?P<host>[0-9a-f]{4})(?P<pid>\d{1,10})-)?"
+                        r"[A-Za-z0-9_]{6,16}\.part")
+_HOST = f"{zlib.crc32(platform.node().encode()) & 0xFFFF:04x}"
 
 
 def is_temp_name(name: str) -> bool:
     """Whether ``name`` is one of cditm's temporary file or folder names."""
     return _TEMP_NAME.fullmatch(name) is not None
+
+
+def _temp_prefix() -> str:
+    """The start of this process's temporary names: its host and process id, so that a
+    later run on this host tells a killed writer's leftovers from a running one's files."""
+    return f"{TEMP_PREFIX}{_HOST}{os.getpid()}-"
+
+
+def _writer_is_gone(name: str) -> bool:
+    """Whether the process that made temporary ``name`` ran on this host and has ended
+    (POSIX; elsewhere, and for names without a process id, only the age tells)."""
+    m = _TEMP_NAME.fullmatch(name)
+    if m is None or m["pid"] is None or m["host"] != _HOST or os.name != "posix":
+        return False
+    pid = int(m["pid"])
+    if pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)  # signal 0: only asks whether the process exists
+    except ProcessLookupError:
+        return True
+    except OSError:  # it exists (another user's, or not ours to signal)
+        return False
+    return False
 
 
 def _folder_of(path: Path) -> Path:
@@ -86,7 +117,7 @@ def check_writable_folder(folder: str | Path, option: str, shown: str | Path | N
     folder = Path(folder)
     shown = folder if shown is None else shown
     try:
-        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(), suffix=TEMP_SUFFIX, dir=folder)
     except OSError as exc:
         raise ConfigError(f"{option} {str(shown)!r}: cannot write in folder {str(folder)!r}: "
                           f"{exc.strerror or exc}") from None
@@ -124,10 +155,11 @@ def check_distinct(outputs: Iterable[tuple[str, str | Path]],
 
 
 def remove_stale_temps(folder: str | Path, max_age_s: float = STALE_AGE_S) -> list[str]:
-    """Remove cditm's temporary files and folders in ``folder`` older than ``max_age_s``.
+    """Remove cditm's temporary files and folders in ``folder`` that a killed run left.
 
-    Only names of cditm's pattern (``.cditm-XXXXXXXX.part``), owned by this user: what a run
-    killed while it wrote (SIGKILL, power loss) left behind. Returns the names removed.
+    Only names of cditm's pattern (``.cditm-XXXXXXXX.part``), owned by this user, and of a
+    process of this host that has ended (SIGKILL, a crash) or, whoever made them, older than
+    ``max_age_s`` (a power loss; another host's run). Returns the names removed.
     """
     removed: list[str] = []
     now = time.time()
@@ -141,7 +173,9 @@ def remove_stale_temps(folder: str | Path, max_age_s: float = STALE_AGE_S) -> li
             continue
         try:
             info = entry.stat(follow_symlinks=False)
-            if (uid is not None and info.st_uid != uid) or now - info.st_mtime <= max_age_s:
+            if uid is not None and info.st_uid != uid:
+                continue
+            if now - info.st_mtime <= max_age_s and not _writer_is_gone(entry.name):
                 continue
             if stat.S_ISDIR(info.st_mode):
                 shutil.rmtree(entry.path)
@@ -183,7 +217,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
     folder = _folder_of(path)
     remove_stale_temps(folder)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=folder)
+        fd, tmp = tempfile.mkstemp(prefix=_temp_prefix(), suffix=TEMP_SUFFIX, dir=folder)
     except OSError as exc:
         raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
     os.close(fd)
@@ -224,7 +258,7 @@ def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
     folder = Path(folder)
     remove_stale_temps(folder)
     try:
-        stage = Path(tempfile.mkdtemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=folder))
+        stage = Path(tempfile.mkdtemp(prefix=_temp_prefix(), suffix=TEMP_SUFFIX, dir=folder))
     except OSError as exc:
         raise OSError(exc.errno, exc.strerror or str(exc), str(folder)) from None
     try:
