@@ -239,3 +239,22 @@ def test_a_result_without_a_front_removes_the_earlier_front(tmp_path, capsys):
     assert main(["optimize", str(de), "--out-dir", str(out), "--no-progress"]) == 0
     assert not (out / "pareto").exists()
     assert set(_folder(out)) == {"best.toml", "pareto.png", "result.json", STATE_FILE}
+
+
+@pytest.mark.parametrize(("exc", "code", "word"), [(KeyboardInterrupt, 130, "interrupted"),
+                                                  (None, 143, "terminated")])
+def test_a_search_stopped_before_its_first_generation_says_nothing_was_saved(
+        tmp_path, capsys, monkeypatch, exc, code, word):
+    from cditm.design.evaluate import Evaluator
+    from cditm.errors import Terminated
+
+    def stopped(self, x):
+        raise Terminated(15) if exc is None else exc()
+
+    monkeypatch.setattr(Evaluator, "evaluate", stopped)
+    path = _spec(tmp_path, KNOWN.replace("GENERATIONS", "2"))
+    assert main(["optimize", str(path), "--out-dir", str(tmp_path / "o"),
+                 "--no-progress"]) == code
+    err = capsys.readouterr().err.strip()
+    assert err == f"cditm: {word} before a generation finished: nothing saved", err
+    assert not (tmp_path / "o" / PARTIAL_STATE_FILE).exists()

@@ -17,16 +17,18 @@ EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
 
 
-def exit_codes_text(stopped: str | None = None, interrupted: str | None = None) -> str:
+def exit_codes_text(stopped: str | None = None, interrupted: str | None = None,
+                    terminated: str | None = None) -> str:
     """The ``Exit codes:`` block of every command's help (``stopped``: what 3 means for the
-    command, if it can happen; ``interrupted``: what Ctrl-C keeps, if anything)."""
+    command, if it can happen; ``interrupted``, ``terminated``: what Ctrl-C and SIGTERM
+    keep, if anything)."""
     rows = [(EXIT_OK, "ok"),
             (EXIT_ERROR, "bad input: one line naming the parameter or option, the value and "
                          "what is allowed")]
     if stopped:
         rows.append((EXIT_STOPPED, stopped))
     rows += [(EXIT_INTERRUPTED, interrupted or "interrupted (Ctrl-C); no partial file is left"),
-             (EXIT_TERMINATED, "terminated (SIGTERM); no partial file is left")]
+             (EXIT_TERMINATED, terminated or "terminated (SIGTERM); no partial file is left")]
     lines = ["Exit codes:"]
     for code, text in rows:
         lines += textwrap.wrap(text, 92, initial_indent=f"  {code:<5}",
@@ -35,12 +37,13 @@ def exit_codes_text(stopped: str | None = None, interrupted: str | None = None) 
 
 
 def command_help(examples: Sequence[str], files: str, stopped: str | None = None,
-                 interrupted: str | None = None) -> dict[str, Any]:
+                 interrupted: str | None = None, terminated: str | None = None
+                 ) -> dict[str, Any]:
     """``add_parser`` keywords giving a command's help an epilog: examples that run, the files
     it writes and its exit codes (:func:`exit_codes_text`)."""
     lines = ["Examples:", *(f"  {e}" for e in examples), "", "Files written:"]
     lines += textwrap.wrap(files, 92, initial_indent="  ", subsequent_indent="  ")
-    lines += ["", exit_codes_text(stopped, interrupted)]
+    lines += ["", exit_codes_text(stopped, interrupted, terminated)]
     return {"epilog": "\n".join(lines), "formatter_class": argparse.RawDescriptionHelpFormatter}
 
 

@@ -8,7 +8,16 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cditm.cli.common import EXIT_STOPPED, add_config_options, command_help, count, print_json
+from cditm.cli.common import (
+    EXIT_INTERRUPTED,
+    EXIT_STOPPED,
+    EXIT_TERMINATED,
+    add_config_options,
+    command_help,
+    count,
+    print_json,
+)
+from cditm.errors import Terminated
 
 
 def register(sub: Any) -> None:
@@ -27,7 +36,8 @@ def register(sub: Any) -> None:
                            stopped="no feasible design was found (the closest is named)",
                            interrupted="interrupted (Ctrl-C); the finished generations stay "
                                        "in DIR/state.partial.npz and an earlier result in DIR "
-                                       "as it was: continue with --resume"))
+                                       "as it was: continue with --resume",
+                           terminated="terminated (SIGTERM); as 130"))
     p.add_argument("spec", metavar="SPEC.toml", help="the optimisation spec (cditm.design.spec)")
     p.add_argument("--out-dir", default="optimize", metavar="DIR",
                    help="folder of best.toml, pareto/, pareto.png, result.json and the saved "
@@ -89,11 +99,19 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     try:
         outcome = optimize(spec, out_dir, resume=args.resume, workers=args.workers,
                            progress=args.progress)
-    except KeyboardInterrupt:
-        print(f"cditm: interrupted; the finished generations are saved in "
-              f"{out_dir / PARTIAL_STATE_FILE} (an earlier result in {out_dir} is left as it "
-              f"was); continue with --resume", file=sys.stderr)
-        return 130
+    except (KeyboardInterrupt, Terminated) as exc:
+        what, code = (("interrupted", EXIT_INTERRUPTED) if isinstance(exc, KeyboardInterrupt)
+                      else ("terminated", EXIT_TERMINATED))
+        partial = out_dir / PARTIAL_STATE_FILE
+        kept = (f"; the earlier result in {out_dir} is left as it was"
+                if (out_dir / "result.json").exists() else "")
+        if partial.exists():
+            print(f"cditm: {what}; the finished generations are saved in {partial}{kept}; "
+                  f"continue with --resume", file=sys.stderr)
+        else:
+            print(f"cditm: {what} before a generation finished: nothing saved{kept}",
+                  file=sys.stderr)
+        return code
     result = write_outputs(outcome, out_dir)
     if args.json:
         print_json({k: v for k, v in result.items() if k not in ("best_detail", "pareto")})
