@@ -81,8 +81,9 @@ def test_cases_that_stop_early_fail_their_cells_and_exit_3(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, words", [
     (["--hs", "", "--tp", "7"], ["--hs", "empty"]),
-    (["--hs", "0,1", "--tp", "7"], ["--hs", "0.0", "> 0 m"]),
-    (["--hs", "1", "--tp=-2"], ["--tp", "-2", "> 0 s"]),
+    (["--hs", "0,1", "--tp", "7"], ["--hs", "0.0", "[0.001, 30] m"]),
+    (["--hs", "1", "--tp=-2"], ["--tp", "-2", "[0.5, 60] s"]),
+    (["--hs", "1e300", "--tp", "7"], ["--hs", "1e+300", "[0.001, 30] m"]),
     (["--hs", "1", "--tp", "7", "--seeds", "0"], ["--seeds 0", ">= 1"]),
     (["--hs", "1", "--tp", "7", "--criterion", "sway=3"], ["unknown criterion 'sway'"]),
     (["--hs", "1", "--tp", "7", "--criterion", "psi_i=-3"], ["psi_i=-3", "allowed"]),

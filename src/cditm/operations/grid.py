@@ -157,11 +157,12 @@ class OperabilitySpec:
     def __post_init__(self) -> None:
         from cditm.sea.settings import check_value
 
-        object.__setattr__(self, "hs", _values("hs", "m", self.hs, True))
-        object.__setattr__(self, "tp", _values("tp", "s", self.tp, True))
-        for name in ("hs", "tp"):
-            for v in getattr(self, name):
-                check_value(name, v, f"--{name}")
+        for name, unit in (("hs", "m"), ("tp", "s")):
+            raw = getattr(self, name)
+            for v in () if isinstance(raw, (str, bytes)) else raw:
+                if isinstance(v, numbers.Real) and not isinstance(v, bool):
+                    check_value(name, v, f"--{name}")  # one message: the physical range
+            object.__setattr__(self, name, _values(name, unit, raw, True))
         object.__setattr__(self, "headings", _values("headings", "deg", self.headings, False))
         for name, lo in (("seeds", 1), ("seed0", 0)):
             v = getattr(self, name)
