@@ -117,15 +117,15 @@ def read_bounded_text(path: str | Path, what: str, max_bytes: int,
                           f"(byte {exc.start}: {exc.reason})") from None
 
 
-def read_toml(path: str | Path) -> dict[str, Any]:
+def read_toml(path: str | Path, what: str = "config file") -> dict[str, Any]:
     """Read a TOML file; malformed TOML raises :class:`ConfigError` saying where.
 
     Only a regular file of at most :data:`MAX_TOML_BYTES` is read (not a
     device, FIFO or huge file). A UTF-8 byte-order mark (as Windows editors write) is
-    skipped, as in the CSV files.
+    skipped, as in the CSV files. ``what`` names the file in the messages.
     """
     path = Path(path)
-    text = read_bounded_text(path, "config file", MAX_TOML_BYTES).removeprefix("\ufeff")
+    text = read_bounded_text(path, what, MAX_TOML_BYTES).removeprefix("\ufeff")
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

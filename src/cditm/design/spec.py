@@ -467,7 +467,7 @@ def _algorithm(table: Any, n_objectives: int, n_variables: int) -> Algorithm:
 def load_spec(path: str | Path) -> OptimizeSpec:
     """Read and validate a spec TOML file (module docstring)."""
     path = Path(path)
-    data = read_toml(path)
+    data = read_toml(path, "optimisation spec")
     try:
         return OptimizeSpec.from_dict(data, path.parent, str(path))
     except ConfigError as exc:
