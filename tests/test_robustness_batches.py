@@ -238,3 +238,28 @@ def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypat
     assert b"data:image/png;base64," in after["report.html"]
     assert (old_report / "report.md").stat().st_mode & 0o777 == 0o600
     assert info["report"][0] == str(old_report / "report.md")
+
+
+def test_ctrl_c_while_the_finished_batch_becomes_a_dataset_keeps_every_case(
+        capsys, tmp_path, monkeypatch, complete_sweep):
+    # xarray (and with it dask.array) loads while the finished batch becomes a dataset: most
+    # of a second in which Ctrl-C lost every case (a trial: 10 of 16 signals in that window)
+    out = copy_folder(complete_sweep, tmp_path / "sweep")
+    before = snapshot(out)
+    real = cditm.batch.BatchResult.to_dataset
+    calls = []
+
+    def interrupted_once(self):
+        calls.append(1)
+        if len(calls) == 1:
+            raise KeyboardInterrupt
+        return real(self)
+
+    monkeypatch.setattr(cditm.batch.BatchResult, "to_dataset", interrupted_once)
+    rc, stdout, err = run(capsys, *SWEEP, "--out-dir", str(out), "--json")
+    assert rc == 130, err
+    assert "interrupted: 0 of 3 case(s) not run" in err, err
+    after = snapshot(out)
+    assert {k: v for k, v in after.items() if ".partial." not in k} == before
+    printed = json.loads(stdout)
+    assert [r[printed["header"].index("status")] for r in printed["rows"]] == [0, 0, 0]

@@ -612,10 +612,22 @@ def _run(backend: str, workers: int, client: Any, tasks: Iterator[Any],
     except KeyboardInterrupt:
         interrupted = True
     finally:
-        if backend == "dask":
-            executor.shutdown(wait=not interrupted)
-        else:
-            executor.shutdown(wait=not interrupted, cancel_futures=True)
+        interrupted = _shut_down(executor, owned, backend, interrupted)
+    return interrupted
+
+
+def _shut_down(executor: Any, owned: Any, backend: str, interrupted: bool) -> bool:
+    """End the pool (waiting for its workers unless interrupted); whether the batch counts
+    as interrupted: a Ctrl-C while the workers end keeps what finished, as one a moment
+    earlier would."""
+    cancel = {} if backend == "dask" else {"cancel_futures": True}
+    try:
+        try:
+            executor.shutdown(wait=not interrupted, **cancel)
+        except KeyboardInterrupt:
+            interrupted = True
+            executor.shutdown(wait=False, **cancel)
+    finally:
         if owned is not None:
             owned.close()
     return interrupted
@@ -732,10 +744,18 @@ def simulate_many(
         ``psi_i_range``, ..., ``T2_min``, ``status``, ``message``; varied parameters as
         coordinates; ``attrs``: backend, workers, wall time, interrupted, runs.
     """
-    return run_batch(cases, law=law, t_end=t_end, excitation=excitation, sample_dt=sample_dt,
-                     dt=dt, method=method, window_start=window_start, backend=backend,
-                     workers=workers, client=client, progress=progress,
-                     keep_series=keep_series).to_dataset()
+    result = run_batch(cases, law=law, t_end=t_end, excitation=excitation, sample_dt=sample_dt,
+                       dt=dt, method=method, window_start=window_start, backend=backend,
+                       workers=workers, client=client, progress=progress,
+                       keep_series=keep_series)
+    try:
+        return result.to_dataset()
+    except KeyboardInterrupt:
+        # Ctrl-C while the batch became a dataset (xarray loads here, most of a second): its
+        # cases are all in ``result``; the dataset says the batch was interrupted, as one
+        # stopped a moment earlier would, instead of losing them
+        result.info["interrupted"] = 1
+        return result.to_dataset()
 
 
 def _metric_unit(name: str) -> str:
