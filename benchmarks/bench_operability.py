@@ -34,7 +34,8 @@ def run(argv: list[str]) -> tuple[dict, float, float]:
     with contextlib.redirect_stdout(out):
         code = cditm_main(argv)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    if code != 0:
+    if code not in (0, 3):  # 3: some lifts stopped early (swing past the model's limit), which
+        # a grid up to Hs 3 m on the 1:30 rig has; their cells fail, the table is complete
         raise SystemExit(f"cditm operability exited with {code}")
     return json.loads(out.getvalue()), wall, cpu
 
