@@ -9,9 +9,9 @@ compiles or loads its cache that is often a ``ctypes`` callback of llvmlite. Pyt
 an exception leave a callback: it prints "Exception ignored ..." with a traceback and goes on,
 and the Ctrl-C would be lost. :func:`redeliver_interrupts` catches those and raises the same
 interrupt again in the main thread a moment later, where the command's clean-up handles it.
-Once the command has returned, Ctrl-C and SIGTERM no longer change its outcome. SIGTERM while cditm
-loads, before the command's own handler exists, is answered the same way: ``cditm:
-terminated`` and 143 (nothing has been written yet).
+Once the command has returned, Ctrl-C and SIGTERM no longer change its outcome. SIGTERM
+while cditm loads, before the command's own handler exists, is answered as later:
+``cditm: terminated`` and 143 (nothing has been written yet).
 """
 
 import os
@@ -20,6 +20,8 @@ import sys
 import threading
 
 EXIT_INTERRUPTED = 130
+EXIT_TERMINATED = 143
+REDELIVERY_DELAY = 0.01  # [s] long enough for the callback to return to C first
 #: Thread pools of the BLAS libraries NumPy and SciPy may use. cditm runs its cases in parallel
 #: itself (threads, processes, Dask) and draws figures in processes, on matrices of a dozen
 #: rows: BLAS threads only oversubscribe the cores and spin (``cditm paper`` spent 0.75 s of
@@ -27,7 +29,6 @@ EXIT_INTERRUPTED = 130
 #: Set before NumPy loads; a value the user set is kept.
 BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OMP_NUM_THREADS",
                          "VECLIB_MAXIMUM_THREADS")
-EXIT_TERMINATED = 143
 
 
 class TerminatedWhileLoading(BaseException):
@@ -36,7 +37,6 @@ class TerminatedWhileLoading(BaseException):
 
 def _on_sigterm(signum, frame) -> None:
     raise TerminatedWhileLoading(signum)
-REDELIVERY_DELAY = 0.01  # [s] long enough for the callback to return to C first
 
 
 def _raise_in_main(exc_type: type) -> None:
