@@ -120,6 +120,12 @@ def plot_search(outcome: Any, path: str | Path) -> Path:
     return save_figure(fig, path, dpi=110, option="--out-dir")
 
 
+#: Line styles and markers of the laws' fronts, in law order (two laws' fronts often coincide:
+#: the same designs reach the same reduction)
+FRONT_STYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1)))
+FRONT_MARKERS = ("o", "s", "^", "v", "D")
+
+
 def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
                 geometries: list[str], rolls: list[float], laws: list[str], threshold: float,
                 path: str | Path, motion: str = "") -> Path:
@@ -150,12 +156,15 @@ def plot_fronts(fronts: dict[tuple[str, str, float], list[dict[str, Any]]],
     for r, roll in enumerate(rolls):
         for g, geo in enumerate(geometries):
             ax = axes[r][g]
-            for law in laws:
+            for k, law in enumerate(laws):
                 pts = fronts.get((geo, law, roll), [])
-                if pts:
+                if pts:  # a marker and dash per law: fronts that coincide stay visible
                     ax.plot([p["max_tension"] for p in pts],
-                            [100 * p["reduction"] for p in pts], "-o", ms=3, lw=1.2,
-                            label=law, color=colours[law])
+                            [100 * p["reduction"] for p in pts],
+                            linestyle=FRONT_STYLES[k % len(FRONT_STYLES)],
+                            marker=FRONT_MARKERS[k % len(FRONT_MARKERS)], ms=3.5, lw=1.2,
+                            mfc="none" if k % 2 else colours[law], label=law,
+                            color=colours[law])
             ax.axhline(100 * threshold, color="k", ls="--", lw=0.8,
                        label=f"paper: > {100 * threshold:.0f} % reduction")
             ax.set_title(f"{geo}, regular roll {roll:g} deg{motion}", fontsize=9, y=1.0)
