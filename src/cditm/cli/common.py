@@ -17,6 +17,14 @@ EXIT_INTERRUPTED = 130
 EXIT_TERMINATED = 143
 
 
+def stop_outcome(exc: BaseException) -> tuple[str, int]:
+    """The word and exit code of a command stopped by ``exc``: Ctrl-C (``KeyboardInterrupt``)
+    or SIGTERM (:class:`cditm.errors.Terminated`)."""
+    if isinstance(exc, KeyboardInterrupt):
+        return "interrupted", EXIT_INTERRUPTED
+    return "terminated", EXIT_TERMINATED
+
+
 def exit_codes_text(stopped: str | None = None, interrupted: str | None = None,
                     terminated: str | None = None) -> str:
     """The ``Exit codes:`` block of every command's help (``stopped``: what 3 means for the

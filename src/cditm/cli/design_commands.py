@@ -9,13 +9,12 @@ from pathlib import Path
 from typing import Any
 
 from cditm.cli.common import (
-    EXIT_INTERRUPTED,
     EXIT_STOPPED,
-    EXIT_TERMINATED,
     add_config_options,
     command_help,
     count,
     print_json,
+    stop_outcome,
 )
 from cditm.errors import Terminated
 
@@ -100,8 +99,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         outcome = optimize(spec, out_dir, resume=args.resume, workers=args.workers,
                            progress=args.progress)
     except (KeyboardInterrupt, Terminated) as exc:
-        what, code = (("interrupted", EXIT_INTERRUPTED) if isinstance(exc, KeyboardInterrupt)
-                      else ("terminated", EXIT_TERMINATED))
+        what, code = stop_outcome(exc)
         partial = out_dir / PARTIAL_STATE_FILE
         kept = (f"; the earlier result in {out_dir} is left as it was"
                 if (out_dir / "result.json").exists() else "")

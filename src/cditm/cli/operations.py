@@ -18,13 +18,12 @@ from pathlib import Path
 from typing import Any
 
 from cditm.cli.common import (
-    EXIT_INTERRUPTED,
     EXIT_STOPPED,
-    EXIT_TERMINATED,
     add_mechanism_option,
     command_help,
     count,
     print_json,
+    stop_outcome,
 )
 from cditm.errors import ConfigError, Terminated
 from cditm.scheduler import check_scheduler_address, connect_scheduler
@@ -336,11 +335,11 @@ def _run_into_store(args: argparse.Namespace, spec: Any, store_dir: Path
                                          progress=args.progress)
         except (KeyboardInterrupt, Terminated) as exc:
             n = len(store.finished_keys())
-            what = "interrupted" if isinstance(exc, KeyboardInterrupt) else "terminated"
+            what, code = stop_outcome(exc)
             print(f"cditm: {what}: {n} of {len(spec.cases())} case(s) are in the store "
                   f"{store_dir}; continue with the same options and --resume",
                   file=sys.stderr)
-            return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
+            return code
         records = store.records()
     return reused, computed, records
 
