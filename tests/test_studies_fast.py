@@ -224,6 +224,34 @@ def test_figures_drawn_again_or_elsewhere_are_the_fresh_ones(tmp_path):
         np.testing.assert_array_equal(_pixels(pooled / name), _pixels(fresh / name))
 
 
+def test_a_comparison_drawn_on_a_reused_figure_is_the_fresh_one_whatever_came_before(
+        tmp_path):
+    # the layout iterates from the axes' positions: started from the previous figure's, a
+    # reused figure ended a pixel off the fresh one (the legend frame; paper report, roll 8
+    # deg then sea state 4), so the report's images depended on which process drew what
+    from cditm.studies.plotting import render, reusing_figures
+
+    def job(amplitude, tension, name, title):
+        t = np.linspace(0, 30, 601)
+        series = {"none": {"psi_i": amplitude * np.sin(t), "T2": np.zeros_like(t)},
+                  "damping": {"psi_i": 0.8 * amplitude * np.sin(t),
+                              "T2": tension * (1.2 + np.sin(t))}}
+        return "comparison", (t, series, tmp_path / name, (6.0, 30.0), title,
+                              (7.94, 13.94)), {"paper_reduction": 0.76}
+
+    before = job(2.3, 7.0, "before.png", "sea state 4 (Hs 1.9 m, Tp 8.8 s), seed 1")
+    after = (8.6, 14.0, "regular roll 8 deg, pitch 0 deg, period 6 s (paper Figs. 19-22)")
+    render(*job(*after[:2], "fresh.png", after[2]))
+    reusing_figures(True)
+    try:
+        render(*before)
+        render(*job(*after[:2], "reused.png", after[2]))
+    finally:
+        reusing_figures(False)
+    np.testing.assert_array_equal(_pixels(tmp_path / "reused.png"),
+                                  _pixels(tmp_path / "fresh.png"))
+
+
 def test_figure_texts_stay_inside_the_figure(tmp_path, monkeypatch):
     from cditm.studies import plotting as ps
 

@@ -79,8 +79,9 @@ def _mark_all_zero(ax: Any, ys: Sequence[np.ndarray]) -> None:
 # ---------------------------------------------------------------------------------------
 # figures drawn again (a process drawing many figures of the same kind)
 
-#: Figures kept for reuse by :func:`reusing_figures` (layout key -> figure and axes).
-_REUSE: dict[Any, tuple[Any, np.ndarray]] | None = None
+#: Figures kept for reuse by :func:`reusing_figures` (layout key -> figure, axes and the
+#: axes' positions as first made).
+_REUSE: dict[Any, tuple[Any, np.ndarray, list[Any]]] | None = None
 
 
 def reusing_figures(on: bool = True) -> None:
@@ -100,27 +101,36 @@ def _figure(key: Any, reusable: bool, make: Any) -> tuple[Any, np.ndarray]:
         return make()
     if key in _REUSE:
         FigureCanvasAgg = _mpl().FigureCanvasAgg
-        fig, axes = _REUSE[key]
+        fig, axes, positions = _REUSE[key]
         FigureCanvasAgg(fig)  # saving closed it (pyplot detached its canvas)
-        _clear(fig, axes)
+        _clear(fig, axes, positions)
         return fig, axes
-    _REUSE[key] = make()
-    return _REUSE[key]
+    fig, axes = make()
+    _REUSE[key] = (fig, axes, [ax.get_position(original=True).frozen() for ax in axes.ravel()])
+    return fig, axes
 
 
-def _clear(fig: Any, axes: np.ndarray) -> None:
-    """Remove what a previous figure drew, keeping the axes and their ticks."""
+def _clear(fig: Any, axes: np.ndarray, positions: Sequence[Any]) -> None:
+    """Remove what a previous figure drew, keeping the axes and their ticks, and put the
+    axes back where they were made: the layout iterates from there (tick labels change with
+    the axes' size), so a figure placed from the previous one's positions could end a pixel
+    off the fresh one (a legend frame; 5 of 12 pairs of the paper's comparison figures)."""
     for legend in list(fig.legends):
         legend.remove()
     if fig._suptitle is not None:  # matplotlib has no public way to drop the title
         fig._suptitle.remove()
         fig._suptitle = None
-    for ax in axes.ravel():
+    for ax, position in zip(axes.ravel(), positions, strict=True):
+        ax.set_position(position)
         if ax.get_legend() is not None:
             ax.get_legend().remove()
         for artist in [*ax.lines, *ax.patches, *ax.texts, *ax.collections]:
             artist.remove()
         ax.set_prop_cycle(None)
+        # a fresh axes' limits: the next artists' data limits pass through the view's
+        # transform, whose rounding would otherwise depend on the previous figure's view
+        ax.set_xlim(0.0, 1.0, auto=True)
+        ax.set_ylim(0.0, 1.0, auto=True)
         ax.relim()
         ax.autoscale(True)
 
