@@ -157,9 +157,9 @@ def test_a_figure_worker_ends_quietly_on_sigterm(tmp_path):
     # clean-up: in a worker that printed a traceback (paper under SIGTERM, 7 of 8 times)
     script = ("import os, signal, time\n"
               "from cditm.cli import _sigterm_raises\n"
-              "from cditm.studies.report import _figure_worker\n"
+              "from cditm.studies.figure_pool import set_up_process\n"
               "with _sigterm_raises():\n"
-              "    _figure_worker()\n"
+              "    set_up_process()\n"
               "    os.kill(os.getpid(), signal.SIGTERM)\n"
               "    time.sleep(5)\n")
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,

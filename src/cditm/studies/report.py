@@ -16,6 +16,7 @@ from typing import Any
 from cditm.config import SPECS, Config
 from cditm.results import package_version
 from cditm.studies import paper as P
+from cditm.studies.figure_pool import FigurePool
 from cditm.studies.verdict import TAU_MIN, TOL_ABS, TOL_REL
 
 NOT_AVAILABLE = "not available in this build"
@@ -378,86 +379,6 @@ def write_figures(run: P.PaperRun, out_dir: Path) -> dict[str, str]:
     pool = FigurePool(1)
     pool.submit(figure_jobs(run.studies, run.regular, run.sea, out_dir))
     return pool.finish()
-
-
-def _figure_worker() -> None:
-    """Set up a figure process: Ctrl-C is the parent's to handle, SIGTERM ends it quietly
-    (a forked worker inherits the parent's handler, which raises for the parent's clean-up:
-    a traceback here); matplotlib loaded now."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-
-    from cditm.plotting import _pyplot
-    from cditm.studies.plotting import reusing_figures
-
-    _pyplot()
-    reusing_figures(True)
-
-
-def _pool_context() -> Any:
-    """Fork while this process has one thread (cheapest: the children have cditm already);
-    otherwise a fork server, which is safe beside threads; spawn where neither exists."""
-    import multiprocessing as mp
-    import threading
-
-    methods = mp.get_all_start_methods()
-    if "fork" in methods and threading.active_count() == 1:
-        return mp.get_context("fork")
-    if "forkserver" in methods:
-        ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["cditm.studies.plotting"])
-        return ctx
-    return mp.get_context("spawn")
-
-
-class FigurePool:
-    """Draws figures in worker processes while the caller goes on (the simulation).
-
-    Start it before any thread (it may fork); :meth:`submit` jobs of :func:`figure_jobs`;
-    :meth:`finish` waits for them. With fewer than 2 workers it draws in this process, in
-    :meth:`finish`.
-    """
-
-    def __init__(self, workers: int) -> None:
-        self.workers = workers
-        self.executor: Any = None
-        self.jobs: dict[str, tuple[str, Any]] = {}
-        self.drawing_s = 0.0
-        if workers >= 2:
-            from concurrent.futures import ProcessPoolExecutor
-
-            self.executor = ProcessPoolExecutor(workers, mp_context=_pool_context(),
-                                                initializer=_figure_worker)
-            self.executor.submit(int)  # start every worker now (before any thread)
-
-    def submit(self, jobs: dict[str, tuple[str, str, tuple, dict]]) -> None:
-        from cditm.studies.plotting import render
-
-        for key, (name, kind, args, kwargs) in jobs.items():
-            job = (self.executor.submit(render, kind, args, kwargs) if self.executor
-                   else (kind, args, kwargs))
-            self.jobs[key] = (name, job)
-
-    def finish(self) -> dict[str, str]:
-        """Wait for every figure (or draw them here); key -> file name."""
-        from cditm.studies.plotting import render, reusing_figures
-
-        if self.executor is None:
-            reusing_figures(True)
-        try:
-            for _, job in self.jobs.values():
-                _, cpu = job.result() if self.executor else render(*job)
-                self.drawing_s += cpu
-        finally:
-            if self.executor is None:
-                reusing_figures(False)
-        return {key: name for key, (name, _) in self.jobs.items()}
-
-    def close(self) -> None:
-        if self.executor is not None:
-            self.executor.shutdown(wait=True, cancel_futures=True)
 
 
 # ---------------------------------------------------------------------------------------
