@@ -82,19 +82,22 @@ def test_an_error_in_a_figure_is_raised_here(tmp_path):
         pool.close()
 
 
-def test_a_killed_first_process_is_an_error_not_a_wait(tmp_path):
+@pytest.mark.parametrize("which", ["first", "other"])
+def test_a_killed_figure_process_is_an_error_not_a_wait(tmp_path, which):
     pool = FigurePool(2)
     try:
         first, other = _started(pool, 2)
-        os.kill(first, signal.SIGKILL)
+        killed = first if which == "first" else other
+        os.kill(killed, signal.SIGKILL)
+        assert _gone(killed)
         pool.submit({f"k{i}": _job(tmp_path, f"f{i}.png") for i in range(4)})
         started = time.monotonic()
-        with pytest.raises(FigureProcessError, match="exit code -9"):
+        with pytest.raises(FigureProcessError, match=r"exit code -9\b"):
             pool.finish()
         assert time.monotonic() - started < 30
     finally:
         pool.close()
-    assert _gone(first) and _gone(other)  # the other saw its parent go
+    assert _gone(first) and _gone(other)
 
 
 def test_a_process_killed_while_drawing_is_an_error_not_a_wait(tmp_path, monkeypatch):
@@ -112,19 +115,6 @@ def test_a_process_killed_while_drawing_is_an_error_not_a_wait(tmp_path, monkeyp
     finally:
         pool.close()
     assert all(_gone(p) for p in pids)
-
-
-def test_the_first_process_draws_what_a_killed_idle_one_would_have(tmp_path):
-    pool = FigurePool(2)
-    try:
-        _, other = _started(pool, 2)
-        os.kill(other, signal.SIGKILL)
-        assert _gone(other)
-        pool.submit({f"k{i}": _job(tmp_path, f"f{i}.png") for i in range(3)})
-        assert len(pool.finish()) == 3
-    finally:
-        pool.close()
-    assert len(list(tmp_path.glob("*.png"))) == 3
 
 
 def test_closed_before_finish_the_jobs_not_started_are_dropped(tmp_path):

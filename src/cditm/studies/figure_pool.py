@@ -7,20 +7,23 @@ loading it again (about 0.35 s of CPU each). Jobs of :func:`cditm.studies.plotti
 through one queue, the next free process taking the next; each comes back with the CPU time it
 took.
 
-A process whose parent has gone ends itself (it looks when idle, every :data:`POLL_S`); the
-first process reports one of the others that ended unexpectedly, and :meth:`FigurePool.finish`
-raises a one-line error for either instead of waiting for ever.
+A process whose parent has gone ends: on Linux at once (``PR_SET_PDEATHSIG``), elsewhere before
+its next figure or within :data:`POLL_S` when idle. The first process reports one of the others
+that ended unexpectedly, and :meth:`FigurePool.finish` raises a one-line error for either
+instead of waiting for ever.
 """
 
 from __future__ import annotations
 
 import os
 import queue
+import sys
 from typing import Any
 
 from cditm.errors import CditmError
 
 POLL_S = 0.5  # how often an idle process looks whether its parent (or a sibling) has gone [s]
+PR_SET_PDEATHSIG = 1  # prctl(2): the signal this process gets when its parent ends
 
 
 class FigureProcessError(CditmError):
@@ -86,18 +89,32 @@ def _picklable(exc: Exception) -> Exception:
     return exc
 
 
-def _serve(jobs: Any, results: Any, cancel: Any, idle: Any) -> bool:
-    """Draw jobs from ``jobs`` until a ``None`` (True) or until ``idle()``, called every
-    POLL_S without a job, returns False (False). Jobs left after ``cancel`` is set are
-    returned undrawn."""
+def _die_with_parent() -> None:
+    """On Linux the kernel ends this process (SIGTERM) when its parent ends, at once; elsewhere
+    :func:`_serve`'s check does it, after the figure at hand."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+    import signal
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):  # no prctl in this C library: the check remains
+        pass
+
+
+def _serve(jobs: Any, results: Any, cancel: Any, check: Any) -> bool:
+    """Draw jobs from ``jobs`` until a ``None`` (True) or until ``check()``, called before
+    each job and every POLL_S without one, returns False (False). Jobs left after ``cancel``
+    is set are returned undrawn."""
     from cditm.studies.plotting import render
 
     while True:
+        if not check():
+            return False
         try:
             item = jobs.get(timeout=POLL_S)
         except queue.Empty:
-            if not idle():
-                return False
             continue
         if item is None:
             return True
@@ -113,6 +130,7 @@ def _serve(jobs: Any, results: Any, cancel: Any, idle: Any) -> bool:
 
 def _other(jobs: Any, results: Any, cancel: Any, set_up: bool) -> None:
     """A figure process started by the first one (``set_up``: not forked, so load it all)."""
+    _die_with_parent()
     parent = os.getppid()
     if set_up:
         set_up_process()
@@ -124,6 +142,7 @@ def _first(jobs: Any, results: Any, cancel: Any, n: int) -> None:
     import gc
     import multiprocessing as mp
 
+    _die_with_parent()
     parent = os.getppid()  # this package's process, or the fork server it asked
     set_up_process()
     _warm_up()
@@ -136,7 +155,7 @@ def _first(jobs: Any, results: Any, cancel: Any, n: int) -> None:
         p.start()
     reported: set[int] = set()
 
-    def idle() -> bool:
+    def check() -> bool:
         for p in others:
             if p.exitcode not in (None, 0) and p.pid not in reported:
                 reported.add(p.pid)
@@ -145,7 +164,7 @@ def _first(jobs: Any, results: Any, cancel: Any, n: int) -> None:
 
     asked_to_end = False
     try:
-        asked_to_end = _serve(jobs, results, cancel, idle)
+        asked_to_end = _serve(jobs, results, cancel, check)
     finally:
         for p in others:
             if not asked_to_end:  # the parent has gone (or this one failed): they wait on it
