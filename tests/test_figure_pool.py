@@ -101,9 +101,13 @@ def test_a_killed_figure_process_is_an_error_not_a_wait(tmp_path, which):
 
 
 def test_a_process_killed_while_drawing_is_an_error_not_a_wait(tmp_path, monkeypatch):
-    from cditm.studies import plotting
+    import multiprocessing as mp
 
-    # forked: the processes have this "figure", whichever takes it ends (out of memory, say)
+    from cditm.studies import figure_pool, plotting
+
+    # forked (even beside another test's thread): the processes have this "figure", and
+    # whichever takes it ends (out of memory, say)
+    monkeypatch.setattr(figure_pool, "_context", lambda: mp.get_context("fork"))
     monkeypatch.setitem(plotting.FIGURES, "dies", lambda: os.kill(os.getpid(), signal.SIGKILL))
     pool = FigurePool(2)
     try:

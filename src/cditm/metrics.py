@@ -15,6 +15,26 @@ def window_mask(t: np.ndarray, start: float, end: float | None = None) -> np.nda
     return (t >= start - 1e-12) & (t <= end + 1e-12)
 
 
+def window_slice(t: np.ndarray, start: float, end: float | None = None) -> slice:
+    """:func:`window_mask` of increasing times ``t`` [s] as a slice (a view, no copy)."""
+    end = t[-1] if end is None else end
+    first = int(np.searchsorted(t, start - 1e-12, side="left"))
+    return slice(first, max(first, int(np.searchsorted(t, end + 1e-12, side="right"))))
+
+
+def rows_metrics(block: np.ndarray) -> dict[str, np.ndarray]:
+    """:func:`signal_metrics` of every row of ``block`` at once: arrays of one value per row.
+
+    Each row's reductions are those of the row alone (same values, bit for bit).
+    """
+    if block.shape[1] == 0:
+        nan = np.full(block.shape[0], np.nan)
+        return {"max": nan, "min": nan, "range": nan, "rms": nan}
+    hi, lo = block.max(axis=1), block.min(axis=1)
+    return {"max": hi, "min": lo, "range": hi - lo,
+            "rms": np.sqrt(np.mean(block * block, axis=1))}
+
+
 def signal_metrics(x: np.ndarray) -> dict[str, float]:
     """``max``, ``min``, ``range`` (max - min) and ``rms`` of a sampled signal."""
     if x.size == 0:

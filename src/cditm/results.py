@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -71,6 +72,15 @@ class SwingMetrics:
     def peak(self) -> float:
         """Peak magnitude ``max(|max|, |min|)`` [deg]."""
         return max(abs(self.max), abs(self.min))
+
+
+def _series_metrics(data: dict[str, np.ndarray], names: Sequence[str],
+                    window: slice) -> dict[str, dict[str, float]]:
+    """:func:`cditm.metrics.signal_metrics` of each named series over ``window``, computed
+    in one reduction per metric for all of them (the per-series calls were most of it)."""
+    m = metrics.rows_metrics(np.stack([data[n][window] for n in names]))
+    values = {key: v.tolist() for key, v in m.items()}
+    return {name: {key: v[i] for key, v in values.items()} for i, name in enumerate(names)}
 
 
 @dataclass(frozen=True)
@@ -270,25 +280,24 @@ class SimulationResult:
         """Typed metrics over the evaluation window (kept by the sink of a streamed run)."""
         if self.precomputed is not None:
             return self.precomputed
-        mask = metrics.window_mask(self.t, *self.window)
-        swing = {name: SwingMetrics(**metrics.signal_metrics(self.data[name][mask]))
-                 for name in SWING}
-        tensions = {}
-        for name in (*tension_names(len(self.tagline_names)), "hoist_tension"):
-            m = metrics.extremes(self.data[name][mask])
-            tensions[name] = (m["min"], m["max"])
+        window = metrics.window_slice(self.t, *self.window)
+        samples = window.stop - window.start
+        tension_rows = (*tension_names(len(self.tagline_names)), "hoist_tension")
+        law_series = [n for n in self.data if n not in VARIABLES and n not in tension_rows
+                      and n not in self.length_names]
+        per = _series_metrics(self.data, (*SWING, *tension_rows, *law_series), window)
+        swing = {name: SwingMetrics(**per[name]) for name in SWING}
+        tensions = {name: (per[name]["min"], per[name]["max"]) for name in tension_rows}
         demand_min = None
-        if self.statics is not None and self.demand.size and mask.any():
-            demand_min = float(self.demand[:, mask].min())
+        if self.statics is not None and self.demand.size and samples:
+            demand_min = float(self.demand[:, window].min())
         extras: dict[str, float] = {}
         if self.law_report and self.tension_law is not None:
             numeric_leaves(self.tension_law.report_key, self.law_report, extras)
-        law_series = [n for n in self.data if n not in VARIABLES and n not in tensions
-                      and n not in self.length_names]
         for name in law_series:
-            for key, value in metrics.signal_metrics(self.data[name][mask]).items():
+            for key, value in per[name].items():
                 extras[f"{name}_{key}"] = value
-        return RunMetrics(swing, tensions, demand_min, extras, int(mask.sum()), self.window,
+        return RunMetrics(swing, tensions, demand_min, extras, samples, self.window,
                           float(self.solver.get("wall_time_s", math.nan)))
 
     def summary(self) -> dict[str, Any]:
