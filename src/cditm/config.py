@@ -75,6 +75,19 @@ class ParamSpec:
         return above and below
 
 
+def _as_float(spec: ParamSpec, value: Any) -> float:
+    """``value`` of parameter ``spec`` as a float: any real number but a bool."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise ConfigError(
+            f"parameter {spec.name}={value!r} is not a number; allowed: {spec.allowed()}")
+    try:
+        return float(value)
+    except OverflowError:
+        raise ConfigError(
+            f"parameter {spec.name}={value!r} is too large; allowed: {spec.allowed()}"
+        ) from None
+
+
 def _fmt(x: float) -> str:
     if x == INF:
         return "inf"
@@ -299,19 +312,11 @@ class Config:
     def _check_numbers(self) -> None:
         for spec in PARAMS:
             value = getattr(self, spec.name)
-            if value is None and spec.default is None:
-                continue
-            if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-                raise ConfigError(
-                    f"parameter {spec.name}={value!r} is not a number; allowed: {spec.allowed()}"
-                )
-            try:
-                value = float(value)
-            except OverflowError:
-                raise ConfigError(
-                    f"parameter {spec.name}={value!r} is too large; allowed: {spec.allowed()}"
-                ) from None
-            object.__setattr__(self, spec.name, value)
+            if type(value) is not float:  # a plain float (nearly always) needs no conversion
+                if value is None and spec.default is None:
+                    continue
+                value = _as_float(spec, value)
+                object.__setattr__(self, spec.name, value)
             if not spec.contains(value):
                 raise ConfigError(
                     f"parameter {spec.name}={value:g} {spec.unit} is out of range; "
