@@ -49,11 +49,13 @@ def _context() -> Any:
 def set_up_process() -> None:
     """Set up a figure process: Ctrl-C is the parent's to handle, SIGTERM ends it quietly
     (a forked process inherits the parent's handler, which raises for the parent's clean-up:
-    a traceback here); matplotlib loaded, figures of one kind drawn on one figure."""
+    a traceback here), as does the end of its parent; matplotlib loaded, figures of one kind
+    drawn on one figure."""
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _die_with_parent()
 
     from cditm.plotting import _pyplot
     from cditm.studies.plotting import reusing_figures
@@ -130,10 +132,11 @@ def _serve(jobs: Any, results: Any, cancel: Any, check: Any) -> bool:
 
 def _other(jobs: Any, results: Any, cancel: Any, set_up: bool) -> None:
     """A figure process started by the first one (``set_up``: not forked, so load it all)."""
-    _die_with_parent()
     parent = os.getppid()
     if set_up:
         set_up_process()
+    else:  # forked: the first one's set-up, but the end of the parent is per process
+        _die_with_parent()
     _serve(jobs, results, cancel, lambda: os.getppid() == parent)
 
 
@@ -142,7 +145,6 @@ def _first(jobs: Any, results: Any, cancel: Any, n: int) -> None:
     import gc
     import multiprocessing as mp
 
-    _die_with_parent()
     parent = os.getppid()  # this package's process, or the fork server it asked
     set_up_process()
     _warm_up()
