@@ -153,7 +153,8 @@ def render_markdown(run: P.PaperRun, figures: dict[str, str], timing: dict[str, 
         f"- Simulated time: {run.stats['simulated_s']:g} s",
         f"- Wall time: simulation {timing['simulation_s']:.2f} s, figures "
         f"{timing['figures_s']:.2f} s, total {timing['total_s']:.2f} s "
-        f"({timing['workers']} worker threads{_drawing_text(timing)}; the simulation time "
+        f"({timing['workers']} worker thread{'s' * (timing['workers'] != 1)}"
+        f"{_drawing_text(timing)}; the simulation time "
         "includes the linear analysis and what it takes, sections below)", "",
     ]
     return "\n".join(lines)
