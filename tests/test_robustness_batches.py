@@ -208,6 +208,21 @@ def test_a_paper_report_failing_while_written_leaves_the_old_report(capsys, old_
     assert snapshot(old_report) == before  # no new figure, no staging folder
 
 
+def fake_sections(monkeypatch):
+    """The report's text is ``# new`` and a figure; the linear study's and what it takes'
+    sections are left out (their figures: :func:`fake_figures`)."""
+    from cditm.studies import linear_study, report, what_it_takes
+
+    monkeypatch.setattr(report, "render_markdown",
+                        lambda run, figs, timing: "# new\n\n![fig](fig4_theta1y_amp.png)\n")
+    monkeypatch.setattr(linear_study, "run_linear_study", lambda: None)
+    monkeypatch.setattr(linear_study, "figure_job", lambda linear, path: ("fake", (path,), {}))
+    monkeypatch.setattr(linear_study, "add_to_report", lambda md, linear, figure: md)
+    monkeypatch.setattr(what_it_takes, "run_study", lambda **kwargs: None)
+    monkeypatch.setattr(what_it_takes, "figure_job", lambda study, path: ("fake", (path,), {}))
+    monkeypatch.setattr(what_it_takes, "add_to_report", lambda md, study, figure: md)
+
+
 def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypatch):
     from cditm.studies import report
 
@@ -216,18 +231,7 @@ def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypat
         return {"fig4": "fig4_theta1y_amp.png"}
 
     fake_figures(monkeypatch, figures)
-    monkeypatch.setattr(report, "render_markdown",
-                        lambda run, figs, timing: "# new\n\n![fig](fig4_theta1y_amp.png)\n")
-    from cditm.studies import linear_study  # its section: left out of this test
-
-    monkeypatch.setattr(linear_study, "run_linear_study", lambda: None)
-    monkeypatch.setattr(linear_study, "figure_job", lambda linear, path: ("fake", (path,), {}))
-    monkeypatch.setattr(linear_study, "add_to_report", lambda md, linear, figure: md)
-    from cditm.studies import what_it_takes  # likewise
-
-    monkeypatch.setattr(what_it_takes, "run_study", lambda **kwargs: None)
-    monkeypatch.setattr(what_it_takes, "figure_job", lambda study, path: ("fake", (path,), {}))
-    monkeypatch.setattr(what_it_takes, "add_to_report", lambda md, study, figure: md)
+    fake_sections(monkeypatch)
     (old_report / "report.md").chmod(0o600)
     _, info = report.write_paper_report(old_report)
     after = snapshot(old_report)
@@ -238,6 +242,48 @@ def test_a_paper_report_written_whole_replaces_the_old_one(old_report, monkeypat
     assert b"data:image/png;base64," in after["report.html"]
     assert (old_report / "report.md").stat().st_mode & 0o777 == 0o600
     assert info["report"][0] == str(old_report / "report.md")
+
+
+@pytest.mark.parametrize("signum", ["SIGINT", "SIGTERM"])
+def test_a_signal_while_the_report_moves_in_waits_until_all_of_it_is_in(
+        capsys, old_report, monkeypatch, signum):
+    # the files used to move one by one with no signal held: Ctrl-C or SIGTERM in between
+    # left new figures beside the old report.md, and said it was left as it was (a trial:
+    # 12 of 12); now the signal waits for the last file, and the message says so
+    import os
+    import signal
+
+    from cditm import output
+
+    def figures(folder):
+        for name in ("fig4_theta1y_amp.png", "fig5_theta1x_amp.png"):
+            (folder / name).write_bytes(b"\x89PNG new " + name.encode())
+        return {"fig4": "fig4_theta1y_amp.png", "fig5": "fig5_theta1x_amp.png"}
+
+    fake_figures(monkeypatch, figures)
+    fake_sections(monkeypatch)
+    real = os.replace
+    moved = []
+
+    def replace(src, dst):
+        if Path(dst).parent == old_report:  # a file of the set moving in
+            if not moved:  # the first: the signal comes now
+                os.kill(os.getpid(), getattr(signal, signum))
+            moved.append(Path(dst).name)
+        return real(src, dst)
+
+    monkeypatch.setattr(output.os, "replace", replace)
+    rc, _, err = run(capsys, "paper", "--out", str(old_report))
+    after = snapshot(old_report)
+    assert rc == (130 if signum == "SIGINT" else 143), err
+    assert "Traceback" not in err
+    assert set(moved) >= {"fig4_theta1y_amp.png", "fig5_theta1x_amp.png", "report.md",
+                          "report.html"}  # every file moved in, none left behind
+    assert after["fig5_theta1x_amp.png"] == b"\x89PNG new fig5_theta1x_amp.png"
+    assert after["report.md"].startswith(b"# new")
+    assert not [n for n in after if n.startswith(".cditm-")]
+    if signum == "SIGINT":
+        assert "holds the new report, complete" in err and "as it was" not in err
 
 
 def test_ctrl_c_while_the_finished_batch_becomes_a_dataset_keeps_every_case(

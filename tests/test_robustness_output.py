@@ -467,3 +467,31 @@ def test_a_staged_subfolder_replaces_the_old_one_whole(tmp_path):
     assert sorted(p.name for p in (tmp_path / "pareto").iterdir()) == ["point_000.toml"]
     assert (tmp_path / "pareto" / "point_000.toml").read_text() == "new"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["keep.txt", "pareto", "result.json"]
+
+
+def test_signals_held_deliver_the_default_action_after_the_block(tmp_path):
+    # without a handler (a plain script), SIGTERM ends the process, but after the block
+    script = ("import os, signal, sys\n"
+              "from cditm.output import signals_held\n"
+              "with signals_held():\n"
+              "    os.kill(os.getpid(), signal.SIGTERM)\n"
+              "    open('moved', 'w').write('all of it')\n"
+              "open('after', 'w').write('not reached')\n")
+    import subprocess
+
+    proc = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, timeout=120,
+                          capture_output=True, text=True)
+    assert proc.returncode == -signal.SIGTERM, proc.stderr
+    assert (tmp_path / "moved").read_text() == "all of it"
+    assert not (tmp_path / "after").exists()
+
+
+def test_signals_held_raise_with_the_note_after_the_block():
+    from cditm.output import files_complete, signals_held
+
+    done = []
+    with pytest.raises(KeyboardInterrupt) as info, signals_held():
+        os.kill(os.getpid(), signal.SIGINT)
+        done.append("rest of the block")
+    assert done == ["rest of the block"] and files_complete(info.value)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler

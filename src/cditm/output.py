@@ -245,17 +245,61 @@ def _replace_folder(new: Path, target: Path, stage: Path) -> None:
     os.replace(new, target)
 
 
-@contextlib.contextmanager
-def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
-    """Yield a staging folder inside ``folder``; on success move its files into ``folder``.
+#: The note an interrupt carries when it was held while a set of files moved into place.
+FILES_COMPLETE_NOTE = ("cditm: this interrupt came while a set of files was moved into place "
+                       "and was held until all of them were: they are complete")
 
-    For a set of files that belong together (a report and its figures): until every one is
-    written, nothing in ``folder`` changes; on an error or interrupt the staging folder is
-    removed and ``folder`` is left as it was. Each file is then renamed into place (keeping
-    the mode of a file it replaces). A sub-folder of the stage replaces the one of that name
-    as a whole: none of the old one's files stays beside the new ones.
+
+def files_complete(exc: BaseException) -> bool:
+    """Whether interrupt ``exc`` was held until a set of files was in place (they are whole)."""
+    return FILES_COMPLETE_NOTE in getattr(exc, "__notes__", ())
+
+
+@contextlib.contextmanager
+def signals_held() -> Iterator[None]:
+    """Hold Ctrl-C and SIGTERM off for the block (moving a set of files into place, a few
+    milliseconds): one that arrives is delivered when the block ends, with
+    :data:`FILES_COMPLETE_NOTE` on the exception it raises, so the set is never half moved.
+
+    Only the main thread can set handlers; elsewhere the block runs as it is.
     """
-    folder = Path(folder)
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = {s: signal.signal(s, lambda signum, _frame: caught.append(signum))
+                for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, signal.SIG_DFL if handler is None else handler)
+        if caught:
+            _deliver(caught[0], previous[caught[0]])
+
+
+def _deliver(signum: int, handler: Any) -> None:
+    """Act on ``signum`` as ``handler`` would have, noting that the files are complete."""
+    import signal
+
+    if handler is signal.SIG_IGN:
+        return
+    if not callable(handler):  # the default action (or one set outside Python)
+        signal.raise_signal(signum)
+        return
+    try:
+        handler(signum, None)
+    except BaseException as exc:
+        exc.add_note(FILES_COMPLETE_NOTE)
+        raise
+
+
+@contextlib.contextmanager
+def _stage(folder: Path) -> Iterator[Path]:
+    """A staging folder inside ``folder``, removed (with what is left in it) at the end."""
     remove_stale_temps(folder)
     try:
         stage = Path(tempfile.mkdtemp(prefix=_temp_prefix(), suffix=TEMP_SUFFIX, dir=folder))
@@ -263,21 +307,53 @@ def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
         raise OSError(exc.errno, exc.strerror or str(exc), str(folder)) from None
     try:
         yield stage
-        for item in sorted(stage.iterdir()):
-            target = folder / item.name
-            if item.is_dir():
-                _replace_folder(item, target, stage)
-                continue
-            os.chmod(item, _new_mode(target))
-            os.replace(item, target)
-    except OSError as exc:  # name the file the user will look for, not the staging folder
-        where = Path(exc.filename) if exc.filename else None
-        if where is None or not where.is_relative_to(stage):
-            raise
-        raise OSError(exc.errno, exc.strerror or str(exc),
-                      str(folder / where.relative_to(stage))) from None
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+
+
+def _move_in(stage: Path, folder: Path) -> None:
+    """Rename every file and sub-folder of ``stage`` into ``folder`` (the caller holds the
+    signals off)."""
+    for item in sorted(stage.iterdir()):
+        target = folder / item.name
+        if item.is_dir():
+            _replace_folder(item, target, stage)
+            continue
+        os.chmod(item, _new_mode(target))
+        os.replace(item, target)
+
+
+@contextlib.contextmanager
+def _final_names(stages: dict[Path, Path]) -> Iterator[None]:
+    """An OSError about a staged file names the file the user will look for instead
+    (``stages``: folder -> its staging folder)."""
+    try:
+        yield
+    except OSError as exc:
+        where = Path(exc.filename) if exc.filename else None
+        for folder, stage in stages.items():
+            if where is not None and where.is_relative_to(stage):
+                raise OSError(exc.errno, exc.strerror or str(exc),
+                              str(folder / where.relative_to(stage))) from None
+        raise
+
+
+@contextlib.contextmanager
+def atomic_folder_files(folder: str | Path) -> Iterator[Path]:
+    """Yield a staging folder inside ``folder``; on success move its files into ``folder``.
+
+    For a set of files that belong together (a report and its figures): until every one is
+    written, nothing in ``folder`` changes; on an error or interrupt the staging folder is
+    removed and ``folder`` is left as it was. Each file is then renamed into place (keeping
+    the mode of a file it replaces), with Ctrl-C and SIGTERM held off until all are
+    (:func:`signals_held`). A sub-folder of the stage replaces the one of that name as a
+    whole: none of the old one's files stays beside the new ones.
+    """
+    folder = Path(folder)
+    with _stage(folder) as stage, _final_names({folder: stage}):
+        yield stage
+        with signals_held():
+            _move_in(stage, folder)
 
 
 @contextlib.contextmanager
@@ -285,21 +361,26 @@ def staged_files(paths: Iterable[str | Path]) -> Iterator[Any]:
     """Write a set of files that belong together all at once (a run's series, figure and
     animations): yields ``staged(path)``, where to write each of ``paths`` for now.
 
-    The staged files sit in a staging folder beside each target (:func:`atomic_folder_files`,
-    one per folder); they are moved into place only when the block ends without error, so an
-    interrupt or error while any of them is computed or written leaves every earlier file as
-    it was and nothing of the new set.
+    The staged files sit in a staging folder beside each target (as
+    :func:`atomic_folder_files`, one per folder); they are moved into place only when the
+    block ends without error, all folders' files with the signals held, so an interrupt or
+    error while any of them is computed or written leaves every earlier file as it was and
+    nothing of the new set.
     """
     targets = [Path(p) for p in paths]
     folders = list(dict.fromkeys(_folder_of(p).resolve() for p in targets))
     with contextlib.ExitStack() as stack:
-        stages = {f: stack.enter_context(atomic_folder_files(f)) for f in folders}
+        stages = {f: stack.enter_context(_stage(f)) for f in folders}
 
         def staged(path: str | Path) -> Path:
             path = Path(path)
             return stages[_folder_of(path).resolve()] / path.name
 
-        yield staged
+        with _final_names(stages):
+            yield staged
+            with signals_held():
+                for folder, stage in stages.items():
+                    _move_in(stage, folder)
 
 
 def _umask() -> int:

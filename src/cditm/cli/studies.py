@@ -153,7 +153,7 @@ def _laws_list(text: str) -> list[str]:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from cditm.batch import STATUS_NOT_RUN
-    from cditm.output import check_distinct
+    from cditm.output import check_distinct, files_complete
     from cditm.sea.settings import build_excitation, default_window_start
     from cditm.studies.sweep import prepare_out_dir, run_sweep, sweep_files, write_sweep
 
@@ -186,8 +186,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         header, rows, files = write_sweep(ds, values, config, out_dir, run.t_end,
                                           plot=not args.no_plot, partial=interrupted,
                                           scenario=scenario)
-    except KeyboardInterrupt:
-        if interrupted:
+    except KeyboardInterrupt as exc:
+        if interrupted or files_complete(exc):  # nothing to keep, or the set is in place
             raise
         # Ctrl-C while the complete set was written: nothing of it is in place; the cases
         # all finished, so they are kept as the partial set (a table and a dataset, quick)
@@ -265,6 +265,7 @@ def _cell(v: Any) -> str:
 def cmd_paper(args: argparse.Namespace) -> int:
     import time
 
+    from cditm.output import files_complete
     from cditm.studies.report import write_paper_report
     from cditm.studies.sweep import prepare_out_dir
 
@@ -272,9 +273,13 @@ def cmd_paper(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     try:
         run, info = write_paper_report(args.out, workers=args.workers)
-    except KeyboardInterrupt:
-        print(f"cditm: warning: interrupted before the report was complete; {args.out} was "
-              "left as it was", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        if files_complete(exc):
+            print(f"cditm: warning: interrupted as the report was moved into place; {args.out} "
+                  "holds the new report, complete", file=sys.stderr)
+        else:
+            print(f"cditm: warning: interrupted before the report was complete; {args.out} "
+                  "was left as it was", file=sys.stderr)
         raise
     verdicts = run.verdicts()
     if args.json:
