@@ -14,8 +14,11 @@ import pytest
 
 from cditm.studies.figure_pool import FigurePool, FigureProcessError
 
-pytestmark = pytest.mark.skipif(not Path("/proc/self/task").exists(),
-                                reason="finds the processes through /proc (Linux)")
+pytestmark = [
+    pytest.mark.skipif(not Path("/proc/self/task").exists(),
+                       reason="finds the processes through /proc (Linux)"),
+    pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one figure process per core"),
+]
 
 
 def _job(folder: Path, name: str) -> tuple[str, str, tuple, dict]:
@@ -58,9 +61,10 @@ def _started(pool: FigurePool, n: int, within: float = 60.0) -> list[int]:
 
 
 def test_the_processes_draw_every_job_and_end_on_close(tmp_path):
-    pool = FigurePool(3)
+    pool = FigurePool(64)
+    assert pool.workers == os.cpu_count()  # no more than the cores: more draw no faster
     try:
-        pids = _started(pool, 3)
+        pids = _started(pool, pool.workers)
         pool.submit({f"k{i}": _job(tmp_path, f"f{i}.png") for i in range(5)})
         names = pool.finish()
     finally:
@@ -119,6 +123,33 @@ def test_a_process_killed_while_drawing_is_an_error_not_a_wait(tmp_path, monkeyp
     finally:
         pool.close()
     assert all(_gone(p) for p in pids)
+
+
+def test_a_figure_process_that_cannot_start_is_an_error(tmp_path, monkeypatch):
+    # out of open files (or processes): the first one's traceback went to stderr, the run
+    # exited 0, and the report said how many processes drew (a trial, --workers 100000)
+    import errno
+    import multiprocessing as mp
+
+    from cditm.studies import figure_pool
+
+    here = os.getpid()
+    real = mp.context.ForkProcess._Popen
+
+    def popen(process):
+        if os.getpid() != here:  # the first figure process starting the others
+            raise OSError(errno.EMFILE, "Too many open files")
+        return real(process)
+
+    monkeypatch.setattr(figure_pool, "_context", lambda: mp.get_context("fork"))
+    monkeypatch.setattr(mp.context.ForkProcess, "_Popen", staticmethod(popen))
+    pool = FigurePool(2)
+    try:
+        pool.submit({"k0": _job(tmp_path, "f0.png")})
+        with pytest.raises(FigureProcessError, match=r"could not start \(Too many open files\)"):
+            pool.finish()
+    finally:
+        pool.close()
 
 
 def test_closed_before_finish_the_jobs_not_started_are_dropped(tmp_path):

@@ -166,6 +166,7 @@ def fake_figures(monkeypatch, draw):
         takes') writes its file name's bytes to the path it was given."""
 
         drawing_s = 0.0
+        workers = 0
 
         def __init__(self, workers):
             self.folder = None

@@ -215,6 +215,10 @@ def test_validate_against_a_run_that_stops_early_exits_3(capsys, tmp_path):
     (["sweep", "F1s=30", "--workers", "-1"], "--workers: -1 is out of range"),
     (["optimize", "--workers", "two"], "--workers: 'two' is not a whole number"),
     (["operability", "--hs", "1", "--tp", "6", "--chunk", "0"], "--chunk: 0 is out of range"),
+    # 100000 started that many figure processes, until the open-file limit (a traceback)
+    (["paper", "--workers", "100000"], "--workers: 100000 is out of range; allowed: an "
+                                        "integer in [1, 1024]"),
+    (["operability", "--hs", "1", "--tp", "6", "--workers", "1025"], "in [1, 1024]"),
 ])
 def test_worker_and_chunk_counts_are_whole_numbers_from_1(capsys, tmp_path, monkeypatch, argv,
                                                           text):
@@ -378,3 +382,19 @@ def test_a_short_motion_record_asks_for_the_same_rows_at_any_length(capsys, tmp_
     _sine_csv(rec, "t,theta1x,theta1y", 1.0, n=rows)
     err = error_line(capsys, "simulate", "--t-end", "0.1", "--motion", str(rec))
     assert f"{rows} data rows; need at least 9" in err
+
+
+@pytest.mark.parametrize(("argv", "text"), [
+    # an empty name wrote the report into the current folder (a trial)
+    (["paper", "--out", ""], "--out '': give a folder name"),
+    (["sweep", "F1s=30", "--out-dir", " "], "--out-dir ' ': give a folder name"),
+    # a file as the parent was called a folder that does not exist (a trial)
+    (["paper", "--out", "afile/sub"], "--out 'afile/sub': 'afile' is a file, not a folder"),
+])
+def test_output_folder_names_that_cannot_be_one(capsys, tmp_path, monkeypatch, argv, text):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "afile").write_text("a file")
+    rc = main(argv)
+    err = capsys.readouterr().err
+    assert rc == 2 and text in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]

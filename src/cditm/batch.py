@@ -72,6 +72,9 @@ STATUS_ERROR = -1
 STATUS_NOT_RUN = -2
 #: Tasks in flight per worker (the rest wait in the iterator, not in the executor's queue).
 IN_FLIGHT_PER_WORKER = 4
+#: Most workers of a local batch: each is a thread or a process with its files open
+#: (100,000 asked for exhausted the open-file limit; a trial).
+MAX_WORKERS = 1024
 #: Parameters a law without taglines never reads unless it declares them: the statics' and
 #: the tension laws' (TOML sections ``[tension]`` and ``[winch]``).
 TAGLINE_PARAMS = tuple(p.name for p in SPECS.values() if p.section in ("tension", "winch"))
@@ -640,8 +643,9 @@ def _check(backend: str, workers: int | None, client: Any) -> tuple[str, int]:
         raise ConfigError(f"backend={backend!r} is not one of {', '.join(BACKENDS)}")
     if workers is None:
         workers = os.cpu_count() or 1
-    if not (isinstance(workers, int) and workers >= 1):
-        raise ConfigError(f"workers={workers!r} must be a positive integer")
+    if not (isinstance(workers, int) and 1 <= workers <= MAX_WORKERS):
+        raise ConfigError(f"workers={workers!r} is out of range; allowed: an integer in "
+                          f"[1, {MAX_WORKERS}]")
     return backend, workers
 
 

@@ -89,9 +89,21 @@ def count(text: str) -> int:
     return value
 
 
+def worker_count(text: str) -> int:
+    """An ``argparse`` type: ``--workers``, a whole number in [1, MAX_WORKERS]."""
+    from cditm.batch import MAX_WORKERS
+
+    value = count(text)
+    if value > MAX_WORKERS:
+        raise argparse.ArgumentTypeError(f"{value} is out of range; allowed: an integer in "
+                                         f"[1, {MAX_WORKERS}]")
+    return value
+
+
 def add_batch_options(p: argparse.ArgumentParser) -> None:
     """``--workers``, ``--scheduler`` and ``--progress`` of the batch commands."""
-    p.add_argument("--workers", type=count, metavar="N", help="parallel workers (default: cores)")
+    p.add_argument("--workers", type=worker_count, metavar="N",
+                   help="parallel workers (default: cores)")
     p.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler address (runs there)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar (default: when stderr is a terminal)")

@@ -12,9 +12,9 @@ from cditm.cli.common import (
     EXIT_STOPPED,
     add_config_options,
     command_help,
-    count,
     print_json,
     stop_outcome,
+    worker_count,
 )
 from cditm.errors import Terminated
 
@@ -44,7 +44,8 @@ def register(sub: Any) -> None:
     p.add_argument("--resume", action="store_true",
                    help="continue the search saved in --out-dir from its last finished "
                         "generation")
-    p.add_argument("--workers", type=count, metavar="N", help="parallel workers (default: cores)")
+    p.add_argument("--workers", type=worker_count, metavar="N",
+                   help="parallel workers (default: cores)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar (default: when stderr is a terminal)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")

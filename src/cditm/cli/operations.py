@@ -24,6 +24,7 @@ from cditm.cli.common import (
     count,
     print_json,
     stop_outcome,
+    worker_count,
 )
 from cditm.errors import ConfigError, Terminated
 from cditm.scheduler import check_scheduler_address, connect_scheduler
@@ -98,7 +99,8 @@ def register(sub: Any) -> None:
                    help="continue the store's run: only the cases it lacks are run")
     r.add_argument("--backend", choices=BACKENDS, default="threads",
                    help="threads (default), processes, or dask (a local cluster)")
-    r.add_argument("--workers", type=count, metavar="N", help="parallel workers (default: cores)")
+    r.add_argument("--workers", type=worker_count, metavar="N",
+                   help="parallel workers (default: cores)")
     r.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler address (runs there)")
     r.add_argument("--chunk", type=count, metavar="N",
                    help="cases per committed batch (default 2 per worker; 8 on processes/dask)")

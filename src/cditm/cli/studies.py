@@ -14,10 +14,10 @@ from cditm.cli.common import (
     add_config_options,
     add_mechanism_option,
     command_help,
-    count,
     input_files,
     load_config,
     print_json,
+    worker_count,
 )
 from cditm.cli.sea_options import add_sea_options, excitation_from_args, sea_settings_from_args
 from cditm.laws import law_names
@@ -70,7 +70,8 @@ def register(sub: Any) -> None:
            "or failed run leaves an earlier report as it was.",
             interrupted="interrupted (Ctrl-C): no report is written; an earlier one is kept"))
     p.add_argument("--out", default="report", metavar="DIR", help="output folder (./report)")
-    p.add_argument("--workers", type=count, metavar="N", help="worker threads (default: cores)")
+    p.add_argument("--workers", type=worker_count, metavar="N",
+                   help="worker threads (default: cores)")
     p.add_argument("--json", action="store_true", help="print the verdicts as JSON")
 
     p = sub.add_parser(
@@ -151,6 +152,15 @@ def _laws_list(text: str) -> list[str]:
     return laws
 
 
+def _kept_text(earlier: list[str], out_dir: Any) -> str:
+    """``; A, B in DIR were left as they were`` (the earlier files an interrupt kept)."""
+    if not earlier:
+        return ""
+    one = len(earlier) == 1
+    return (f"; {', '.join(earlier)} in {out_dir} {'was' if one else 'were'} left as "
+            f"{'it was' if one else 'they were'}")
+
+
 def cmd_sweep(args: argparse.Namespace) -> int:
     from cditm.batch import STATUS_NOT_RUN
     from cditm.output import check_distinct, files_complete
@@ -174,9 +184,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     status = ds["status"].values
     interrupted = bool(ds.attrs.get("interrupted"))
     not_run = int((status == STATUS_NOT_RUN).sum())
-    earlier = [p.name for p in complete_files if p.exists()]
-    kept = (f"; {', '.join(earlier)} in {out_dir} {'was' if len(earlier) == 1 else 'were'} "
-            f"left as {'it was' if len(earlier) == 1 else 'they were'}" if earlier else "")
+    kept = _kept_text([p.name for p in complete_files if p.exists()], out_dir)
     if interrupted and not_run == status.size:
         print(f"cditm: interrupted before any case finished: nothing written{kept}",
               file=sys.stderr)

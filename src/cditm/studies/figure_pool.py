@@ -153,8 +153,12 @@ def _first(jobs: Any, results: Any, cancel: Any, n: int) -> None:
     ctx = mp.get_context("fork" if forks else "spawn")
     others = [ctx.Process(target=_other, args=(jobs, results, cancel, not forks))
               for _ in range(n - 1)]
-    for p in others:  # before this process has a thread (a put starts the queue's)
-        p.start()
+    try:
+        for p in others:  # before this process has a thread (a put starts the queue's)
+            p.start()
+    except OSError as exc:  # out of processes or open files: say so, draw with what started
+        others = [p for p in others if p.pid is not None]
+        results.put((None, "ended", f"could not start ({exc.strerror or exc})"))
     reported: set[int] = set()
 
     def check() -> bool:
@@ -179,11 +183,13 @@ class FigurePool:
 
     Start it before any thread (it may fork); :meth:`submit` jobs of
     :func:`cditm.studies.report.figure_jobs`; :meth:`finish` waits for them; :meth:`close`
-    always. With fewer than 2 workers it draws in this process, in :meth:`finish`.
+    always. It starts ``workers`` processes but no more than the cores (more cannot draw
+    faster); with fewer than 2 it draws in this process, in :meth:`finish`.
     """
 
     def __init__(self, workers: int) -> None:
-        self.workers = workers
+        workers = min(workers, os.cpu_count() or 1)
+        self.workers = workers if workers >= 2 else 0  # processes
         self.names: dict[str, str] = {}
         self.local: dict[str, tuple[str, tuple, dict]] = {}
         self.drawing_s = 0.0
@@ -235,8 +241,9 @@ class FigurePool:
                         f"{len(waiting)} figure(s) not drawn") from None
                 continue
             if what == "ended":
-                raise FigureProcessError(f"a figure process ended (exit code {value}) before "
-                                         "its figures were drawn")
+                why = value if isinstance(value, str) else f"ended (exit code {value})"
+                raise FigureProcessError(f"a figure process {why} before its figures were "
+                                         "drawn")
             if what == "error":
                 raise value
             waiting.discard(key)

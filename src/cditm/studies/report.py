@@ -522,7 +522,7 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
         t_fig = time.perf_counter() - started - t_sim
         timing = {"simulation_s": t_sim, "figures_s": t_fig,
                   "total_s": time.perf_counter() - started, "workers": workers,
-                  "figure_processes": workers if workers >= 2 else 0,
+                  "figure_processes": pool.workers,
                   "drawing_s": pool.drawing_s,
                   "runs": run.stats.get("runs", run.stats["cases"])}
         md = render_markdown(run, figures, timing)

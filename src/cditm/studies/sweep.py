@@ -268,10 +268,14 @@ def prepare_out_dir(path: str | Path, option: str = "--out-dir") -> Path:
     """
     from cditm.output import check_writable_folder
 
+    if not str(path).strip():  # Path("") is the current folder: never meant
+        raise ConfigError(f"{option} {str(path)!r}: give a folder name (e.g. . for this one)")
     path = Path(path)
     if path.exists() and not path.is_dir():
         raise ConfigError(f"{option} {str(path)!r} exists and is not a folder")
     parent = path.parent if str(path.parent) else Path(".")
+    if parent.exists() and not parent.is_dir():
+        raise ConfigError(f"{option} {str(path)!r}: {str(parent)!r} is a file, not a folder")
     if not parent.is_dir():
         raise ConfigError(f"{option} {str(path)!r}: folder {str(parent)!r} does not exist")
     try:
