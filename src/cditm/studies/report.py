@@ -481,9 +481,10 @@ def write_paper_report(out_dir: str | Path, workers: int | None = None,
     inside it first and are then moved into place, so an error or Ctrl-C (during the 359 runs
     or while writing) leaves an earlier report as it was.
 
-    The figures are drawn by ``workers`` processes (default: the cores) while the linear
-    analysis, the what-it-takes study and the 76 % search run, each as soon as what it shows
-    is computed (with two or more, this process never loads matplotlib).
+    The figures are drawn by ``workers`` processes (default and most: the cores;
+    :class:`~cditm.studies.figure_pool.FigurePool`) while the linear analysis, the
+    what-it-takes study and the 76 % search run, each as soon as what it shows is computed
+    (with two or more, this process never loads matplotlib).
     """
     import os
 
