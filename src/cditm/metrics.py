@@ -44,12 +44,6 @@ def signal_metrics(x: np.ndarray) -> dict[str, float]:
     return {"max": hi, "min": lo, "range": hi - lo, "rms": float(np.sqrt(np.mean(x * x)))}
 
 
-def extremes(x: np.ndarray) -> dict[str, float]:
-    """``min`` and ``max`` of a sampled signal."""
-    m = signal_metrics(x)
-    return {"min": m["min"], "max": m["max"]}
-
-
 def reduction(with_cditm: float, without: float) -> float:
     """Fractional reduction ``1 - with / without`` (docs/model.md section 6).
 
